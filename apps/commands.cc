@@ -1,0 +1,25 @@
+// The table of subcommands. Add a command by writing <name>_command.cc and a row here.
+#include <span>
+
+#include "apps/command.h"
+
+namespace whiteout::apps {
+
+std::span<const Command> AllCommands() {
+  static const Command kCommands[] = {
+      {"sim", "write a simulated Boreas sequence along a real or synthetic route", nullptr,
+       "the simulator (sim/)"},
+      {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", nullptr,
+       "CT-ICP odometry (core/estimation)"},
+      {"register", "point-to-plane registration of two PLY clouds", nullptr,
+       "point-to-plane ICP (core/estimation)"},
+      {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,
+       "the topometric map and pipeline (core/map, core/pipeline)"},
+      {"repeat", "localize a sequence against a taught map", nullptr,
+       "localization ICP and the pipeline (core/pipeline)"},
+      {"eval", "Boreas odometry and localization metrics", nullptr, "the metrics (eval/)"},
+  };
+  return kCommands;
+}
+
+}  // namespace whiteout::apps

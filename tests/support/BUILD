@@ -1,0 +1,12 @@
+load("@rules_cc//cc:defs.bzl", "cc_library")
+
+package(default_visibility = ["//visibility:public"])
+
+# Locates ../shared/data (the @shared_data repository) from inside a test's runfiles.
+cc_library(
+    name = "shared_data",
+    testonly = True,
+    srcs = ["shared_data.cc"],
+    hdrs = ["shared_data.h"],
+    data = ["@shared_data//:all"],
+)
