@@ -12,3 +12,16 @@ cc_test(
     srcs = ["result_test.cc"],
     deps = [":result", "//third_party:doctest_main"],
 )
+
+cc_library(
+    name = "atomic_file",
+    srcs = ["atomic_file.cc"],
+    hdrs = ["atomic_file.h"],
+    deps = [":result"],
+)
+
+cc_test(
+    name = "atomic_file_test",
+    srcs = ["atomic_file_test.cc"],
+    deps = [":atomic_file", "//third_party:doctest_main"],
+)

@@ -1,0 +1,22 @@
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+
+package(default_visibility = ["//apps:__subpackages__", "//tests:__subpackages__"])
+
+# YAML overrides of the modules' config structs and the effective-config writer.
+cc_library(
+    name = "config_yaml",
+    srcs = ["config_yaml.cc"],
+    hdrs = ["config_yaml.h"],
+    deps = [
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "@eigen",
+        "@yaml_cpp",
+    ],
+)
+
+cc_test(
+    name = "config_yaml_test",
+    srcs = ["config_yaml_test.cc"],
+    deps = [":config_yaml", "//third_party:doctest_main"],
+)
