@@ -1,4 +1,4 @@
-load("@rules_cc//cc:defs.bzl", "cc_library")
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -12,4 +12,23 @@ cc_library(
         "radar_scan.h",
     ],
     deps = ["//core/geometry"],
+)
+
+# lidar/<timestamp_us>.bin
+cc_library(
+    name = "lidar_bin",
+    srcs = ["lidar_bin.cc"],
+    hdrs = ["lidar_bin.h"],
+    deps = [
+        ":types",
+        "//core/base:result",
+        "//sensors/boreas/internal:file_io",
+    ],
+)
+
+cc_test(
+    name = "lidar_bin_test",
+    size = "small",
+    srcs = ["lidar_bin_test.cc"],
+    deps = [":lidar_bin", "//third_party:doctest_main"],
 )

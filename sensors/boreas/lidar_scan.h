@@ -1,6 +1,7 @@
 // One lidar sweep as a Boreas `.bin` stores it.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -21,6 +22,10 @@ struct LidarScan {
 
   // Absolute time of point i in seconds.
   double PointTime(size_t i) const { return stamp_us * 1e-6 + points[i].t; }
+  // Absolute time of point i in microseconds (the float32 offset rounded to 1 us).
+  int64_t PointTimeUs(size_t i) const {
+    return stamp_us + static_cast<int64_t>(std::llround(double(points[i].t) * 1e6));
+  }
 };
 
 }  // namespace whiteout::boreas

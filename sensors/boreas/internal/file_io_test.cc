@@ -1,0 +1,67 @@
+#include "sensors/boreas/internal/file_io.h"
+
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <filesystem>
+
+namespace whiteout::boreas::internal {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path TempDir(const char* name) {
+  const char* tmp = std::getenv("TEST_TMPDIR");
+  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+TEST_CASE("atomic write then read returns the same bytes and leaves no temp file") {
+  const fs::path dir = TempDir("file_io_roundtrip");
+  std::string bytes = "abc";
+  bytes.push_back('\0');
+  bytes += "\xff\x01tail";
+  REQUIRE(WriteFileAtomically(dir / "x.bin", bytes).ok());
+  const auto back = ReadFileBytes(dir / "x.bin");
+  REQUIRE(back.ok());
+  CHECK(*back == bytes);
+  // Overwrite in place.
+  REQUIRE(WriteFileAtomically(dir / "x.bin", "new").ok());
+  CHECK(*ReadFileBytes(dir / "x.bin") == "new");
+  int entries = 0;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    (void)e;
+    ++entries;
+  }
+  CHECK(entries == 1);
+}
+
+TEST_CASE("reading a missing file names it") {
+  const fs::path dir = TempDir("file_io_missing");
+  const auto r = ReadFileBytes(dir / "nope.bin");
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("nope.bin") != std::string::npos);
+  CHECK(r.error().message.find("does not exist") != std::string::npos);
+  const auto w = WriteFileAtomically(dir / "no_such_dir" / "f.bin", "x");
+  REQUIRE_FALSE(w.ok());
+  CHECK(w.error().message.find("f.bin") != std::string::npos);
+}
+
+TEST_CASE("stamps parse from file names and bad names are errors") {
+  CHECK(*StampFromFileName("/a/b/1628184886518266.bin", ".bin") == 1628184886518266);
+  CHECK(*StampFromFileName("0.png", ".png") == 0);
+  CHECK(FileNameForStamp(1628184886518266, ".bin") == "1628184886518266.bin");
+  for (const char* bad : {"x.bin", "12a.bin", ".bin", "-5.bin", "12.png", "99999999999999999999.bin",
+                          "1.5.bin"}) {
+    const auto r = StampFromFileName(bad, ".bin");
+    CAPTURE(bad);
+    REQUIRE_FALSE(r.ok());
+    CHECK(r.error().message.find(bad) != std::string::npos);
+    CHECK(r.error().message.find("bad file name") != std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace whiteout::boreas::internal
