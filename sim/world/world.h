@@ -1,0 +1,100 @@
+// The simulated world: a procedural scene along a route polyline, ray cast with Embree.
+// Geometry lives in a local float frame p_local = p_enu - origin_enu (Embree is float32).
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/base/result.h"
+
+namespace whiteout::sim {
+
+enum class Season { kSummer, kWinter };  // winter: bare trees, snowbanks
+
+struct Material {
+  float lidar_reflectivity;  // Lambertian albedo at 905 nm, [0, 1]
+  float radar_reflectivity;  // backscatter strength per unit area at 76-77 GHz, relative, [0, 1+]
+  float radar_transmission;  // fraction of radar power passing through (foliage, fences > 0)
+  float lidar_transmission;  // fraction of lidar rays passing (sparse foliage, chain-link), [0,1]
+};
+
+struct SurfaceHit {
+  double range_m;        // along the ray from its origin
+  double cos_incidence;  // |dot(ray dir, surface normal)|
+  int material_id;       // index for World::material()
+  unsigned geometry_id;  // which object (for tests / debugging): index into World::objects()
+};
+
+// What kind of thing an object is (tests and debugging; materials carry the physics).
+enum class ObjectKind {
+  kGround,      // road, curbs, sidewalks, terrain
+  kBuilding,
+  kTreeTrunk,   // trunk and branches
+  kTreeCrown,   // foliage (summer only)
+  kPole,
+  kSign,
+  kFence,
+  kHedge,
+  kParkedCar,
+  kSnowbank,    // winter only
+  kStructure,   // small added structures (containers, kiosks, walls)
+};
+
+struct WorldObject {
+  ObjectKind kind;
+  Eigen::Vector3f center_local;  // centre of the object's bounding box
+  Eigen::Vector3f half_extent;   // half size of the axis-aligned bounding box
+};
+
+struct WorldConfig {
+  std::vector<Eigen::Vector3d> centerline_enu;  // route polyline (sensor positions), ENU metres
+  Eigen::Vector3d origin_enu = Eigen::Vector3d::Zero();  // local frame origin; Embree works
+                               // in float32, so all geometry lives in p_local = p_enu - origin_enu
+  uint64_t seed = 1;           // layout of the route's permanent structures
+  Season season = Season::kSummer;
+  uint64_t change_seed = 0;    // 0: layout exactly as seed; otherwise parked cars moved and a
+                               // few structures added/removed, deterministically from it
+  // Added members (not part of the agreed minimum):
+  double sensor_height_m = 2.0;  // centerline points are this far above the road surface
+  double corridor_m = 80.0;      // geometry is built only within this distance of the route
+};
+
+class World {
+ public:
+  static Result<std::unique_ptr<World>> Build(const WorldConfig& config);
+  ~World();
+  World(const World&) = delete;
+  World& operator=(const World&) = delete;
+
+  const Eigen::Vector3d& origin_enu() const;
+  const Material& material(int material_id) const;
+  // Closest surface along a ray (local frame, unit direction) within [near_m, far_m].
+  std::optional<SurfaceHit> FirstHit(const Eigen::Vector3f& origin_local,
+                                     const Eigen::Vector3f& dir_unit, float near_m,
+                                     float far_m) const;
+  // Up to out.size() surfaces along the ray in increasing range (radar sees past the
+  // first surface); returns how many were written.
+  int AllHits(const Eigen::Vector3f& origin_local, const Eigen::Vector3f& dir_unit,
+              float far_m, std::span<SurfaceHit> out) const;
+  // Height of the ground (road/terrain) under (x, y) in the local frame.
+  double GroundZ(double x_local, double y_local) const;
+
+  // Added members:
+  int num_materials() const;
+  const std::string& material_name(int material_id) const;
+  const std::vector<WorldObject>& objects() const;
+  size_t num_triangles() const;
+
+  struct Impl;
+
+ private:
+  explicit World(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace whiteout::sim
