@@ -21,6 +21,7 @@ cc_library(
     hdrs = ["lidar_bin.h"],
     deps = [
         ":types",
+        "//core/base:atomic_file",
         "//core/base:result",
         "//sensors/boreas/internal:file_io",
     ],
@@ -31,4 +32,29 @@ cc_test(
     size = "small",
     srcs = ["lidar_bin_test.cc"],
     deps = [":lidar_bin", "//third_party:doctest_main"],
+)
+
+# radar/<timestamp_us>.png (Oxford / Boreas polar format)
+cc_library(
+    name = "radar_png",
+    srcs = ["radar_png.cc"],
+    hdrs = ["radar_png.h"],
+    deps = [
+        ":types",
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "//sensors/boreas/internal:file_io",
+        "@opencv",
+    ],
+)
+
+cc_test(
+    name = "radar_png_test",
+    size = "small",
+    srcs = ["radar_png_test.cc"],
+    deps = [
+        ":radar_png",
+        "//third_party:doctest_main",
+        "@opencv",
+    ],
 )

@@ -5,6 +5,7 @@
 #include <cstring>
 #include <string>
 
+#include "core/base/atomic_file.h"
 #include "sensors/boreas/internal/file_io.h"
 
 namespace whiteout::boreas {
@@ -65,7 +66,7 @@ Result<std::filesystem::path> WriteLidarBin(const LidarScan& scan,
   }
   const std::string_view bytes(reinterpret_cast<const char*>(scan.points.data()),
                                scan.points.size() * kLidarRecordBytes);
-  auto written = internal::WriteFileAtomically(path, bytes);
+  auto written = WriteFileAtomically(path, bytes);
   if (!written.ok()) return written.error();
   return path;
 }

@@ -1,6 +1,7 @@
 // One Navtech radar sweep in polar form (the Oxford / Boreas polar PNG).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -33,6 +34,16 @@ struct RadarScan {
 inline double BoreasRadarResolution(int64_t stamp_us) {
   return stamp_us / 1000000 < kRadarUpgradeUnixS ? kRadarResolutionBeforeUpgradeM
                                                  : kRadarResolutionAfterUpgradeM;
+}
+
+// Encoder value of an azimuth (the inverse of encoder / 5600 * 2 pi), for writers that
+// only know angles; wraps into [0, 5600).
+inline uint16_t RadarEncoderFromAzimuth(double azimuth_rad) {
+  constexpr double kTwoPi = 6.283185307179586;
+  double ticks = std::round(azimuth_rad / kTwoPi * kRadarEncoderTicks);
+  ticks = std::fmod(ticks, kRadarEncoderTicks);
+  if (ticks < 0) ticks += kRadarEncoderTicks;
+  return static_cast<uint16_t>(ticks);
 }
 
 }  // namespace whiteout::boreas

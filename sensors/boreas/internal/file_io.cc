@@ -1,7 +1,5 @@
 #include "sensors/boreas/internal/file_io.h"
 
-#include <unistd.h>
-
 #include <cerrno>
 #include <charconv>
 #include <cstdio>
@@ -30,34 +28,6 @@ Result<std::string> ReadFileBytes(const fs::path& path) {
                  " of " + std::to_string(size) + " bytes"};
   }
   return bytes;
-}
-
-Status WriteFileAtomically(const fs::path& path, std::string_view bytes) {
-  const fs::path tmp = path.parent_path() / ("." + path.filename().string() + ".tmp." +
-                                             std::to_string(::getpid()));
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      return Error{path.string() + ": cannot create temp file " + tmp.string() + ": " +
-                   std::strerror(errno)};
-    }
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.flush();
-    if (!out) {
-      out.close();
-      std::error_code ignored;
-      fs::remove(tmp, ignored);
-      return Error{path.string() + ": write failed (disk full?)"};
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    fs::remove(tmp, ignored);
-    return Error{path.string() + ": cannot rename temp file into place: " + ec.message()};
-  }
-  return Ok{};
 }
 
 Result<int64_t> StampFromFileName(const fs::path& path, std::string_view extension) {

@@ -4,6 +4,7 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 
 namespace whiteout::boreas::internal {
 namespace {
@@ -18,24 +19,18 @@ fs::path TempDir(const char* name) {
   return dir;
 }
 
-TEST_CASE("atomic write then read returns the same bytes and leaves no temp file") {
-  const fs::path dir = TempDir("file_io_roundtrip");
+TEST_CASE("whole-file read returns every byte") {
+  const fs::path dir = TempDir("file_io_read");
   std::string bytes = "abc";
   bytes.push_back('\0');
   bytes += "\xff\x01tail";
-  REQUIRE(WriteFileAtomically(dir / "x.bin", bytes).ok());
+  {
+    std::ofstream out(dir / "x.bin", std::ios::binary);
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  }
   const auto back = ReadFileBytes(dir / "x.bin");
   REQUIRE(back.ok());
   CHECK(*back == bytes);
-  // Overwrite in place.
-  REQUIRE(WriteFileAtomically(dir / "x.bin", "new").ok());
-  CHECK(*ReadFileBytes(dir / "x.bin") == "new");
-  int entries = 0;
-  for (const auto& e : fs::directory_iterator(dir)) {
-    (void)e;
-    ++entries;
-  }
-  CHECK(entries == 1);
 }
 
 TEST_CASE("reading a missing file names it") {
@@ -44,9 +39,6 @@ TEST_CASE("reading a missing file names it") {
   REQUIRE_FALSE(r.ok());
   CHECK(r.error().message.find("nope.bin") != std::string::npos);
   CHECK(r.error().message.find("does not exist") != std::string::npos);
-  const auto w = WriteFileAtomically(dir / "no_such_dir" / "f.bin", "x");
-  REQUIRE_FALSE(w.ok());
-  CHECK(w.error().message.find("f.bin") != std::string::npos);
 }
 
 TEST_CASE("stamps parse from file names and bad names are errors") {
