@@ -58,3 +58,29 @@ cc_test(
         "@opencv",
     ],
 )
+
+# applanix/{lidar,radar,camera}_poses.csv
+cc_library(
+    name = "pose_csv",
+    srcs = ["pose_csv.cc"],
+    hdrs = ["pose_csv.h"],
+    deps = [
+        ":types",
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "//core/geometry",
+        "//sensors/boreas/internal:file_io",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "pose_csv_test",
+    size = "small",
+    srcs = ["pose_csv_test.cc"],
+    deps = [
+        ":pose_csv",
+        "//core/geometry",
+        "//third_party:doctest_main",
+    ],
+)
