@@ -30,3 +30,51 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_library(
+    name = "robust_loss",
+    hdrs = ["robust_loss.h"],
+)
+
+cc_test(
+    name = "robust_loss_test",
+    srcs = ["robust_loss_test.cc"],
+    deps = [
+        ":robust_loss",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_library(
+    name = "normal_equations",
+    hdrs = ["normal_equations.h"],
+    deps = ["@eigen"],
+)
+
+cc_test(
+    name = "normal_equations_test",
+    srcs = ["normal_equations_test.cc"],
+    deps = [
+        ":normal_equations",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_library(
+    name = "doppler",
+    hdrs = ["doppler.h"],
+    deps = [
+        "//core/geometry",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "doppler_test",
+    srcs = ["doppler_test.cc"],
+    deps = [
+        ":doppler",
+        ":wnoa_trajectory",
+        "//third_party:doctest_main",
+    ],
+)

@@ -1,0 +1,34 @@
+// Doppler correction of a radar target (Burnett et al. 2022, "Doppler-Compensated ICP"):
+//   dq = beta a a^T D q^odot Ad(T_sr) w(t_j),
+// with a = q / |q| and w the body velocity (varpi) of the prior. D q^odot Ad(T_sr) w is the
+// apparent velocity of a static point q in the sensor frame, so dq moves q along its
+// ray by beta times its radial velocity. The corrected point is q + dq.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "core/geometry/se3.h"
+
+namespace whiteout::estimation {
+
+struct DopplerCorrection {
+  Eigen::Vector3d dq_s = Eigen::Vector3d::Zero();  // metres, sensor frame
+  Eigen::Matrix<double, 3, 6> ddq_dw = Eigen::Matrix<double, 3, 6>::Zero();
+};
+
+// q_s: the measured point in the sensor frame; Ad_sr: Adjoint of T_sr (robot -> sensor);
+// w: varpi at the point's time; beta: Doppler constant (0.049 for the Boreas Navtech).
+inline DopplerCorrection ComputeDopplerCorrection(const Eigen::Vector3d& q_s,
+                                                  const geometry::Matrix6d& Ad_sr,
+                                                  const geometry::Vector6d& w, double beta) {
+  DopplerCorrection out;
+  const double range = q_s.norm();
+  if (range < 1e-9) return out;
+  const Eigen::Vector3d a = q_s / range;
+  const Eigen::Matrix<double, 3, 6> v_of_w = geometry::SE3::Odot(q_s) * Ad_sr;
+  out.ddq_dw = (beta * a) * (a.transpose() * v_of_w);
+  out.dq_s = out.ddq_dw * w;
+  return out;
+}
+
+}  // namespace whiteout::estimation
