@@ -1,0 +1,71 @@
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "stamped_pose",
+    hdrs = ["stamped_pose.h"],
+    deps = ["//core/geometry"],
+)
+
+# The devkit's odometry prediction file (<sequence>.txt): reader and writer.
+cc_library(
+    name = "odometry_file",
+    srcs = ["odometry_file.cc"],
+    hdrs = ["odometry_file.h"],
+    deps = [
+        ":stamped_pose",
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "//eval/internal:text_fields",
+        "@eigen",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "odometry_file_test",
+    size = "small",
+    srcs = ["odometry_file_test.cc"],
+    deps = [":odometry_file", "//third_party:doctest_main"],
+)
+
+# WNOA interpolation of predicted poses to ground-truth times.
+cc_library(
+    name = "trajectory_interpolation",
+    srcs = ["trajectory_interpolation.cc"],
+    hdrs = ["trajectory_interpolation.h"],
+    deps = [
+        ":stamped_pose",
+        "//core/base:result",
+        "//core/geometry",
+        "@eigen",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "trajectory_interpolation_test",
+    size = "small",
+    srcs = ["trajectory_interpolation_test.cc"],
+    deps = [":trajectory_interpolation", "//third_party:doctest_main"],
+)
+
+# KITTI-style drift over 100..800 m segments, SE(3) and SE(2).
+cc_library(
+    name = "odometry_metric",
+    srcs = ["odometry_metric.cc"],
+    hdrs = ["odometry_metric.h"],
+    deps = [
+        "//core/base:result",
+        "//core/geometry",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "odometry_metric_test",
+    size = "small",
+    srcs = ["odometry_metric_test.cc"],
+    deps = [":odometry_metric", "//third_party:doctest_main"],
+)

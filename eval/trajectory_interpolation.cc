@@ -1,0 +1,108 @@
+#include "eval/trajectory_interpolation.h"
+
+#include <fmt/format.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+
+namespace whiteout::eval {
+namespace {
+
+using geometry::SE3;
+using geometry::Vector6d;
+
+double Seconds(int64_t dt_us) { return static_cast<double>(dt_us) * 1e-6; }
+
+// Body velocity that carries T_from to T_to in dt_s: Log(T_to inv(T_from)) / dt.
+Vector6d Difference(const StampedPose& from, const StampedPose& to) {
+  return (to.T_vi * from.T_vi.Inverse()).Log() / Seconds(to.t_us - from.t_us);
+}
+
+}  // namespace
+
+std::vector<Vector6d> FiniteDifferenceVelocities(std::span<const StampedPose> knots) {
+  const size_t n = knots.size();
+  std::vector<Vector6d> w(n, Vector6d::Zero());
+  if (n < 2) return w;
+  w[0] = Difference(knots[0], knots[1]);
+  w[n - 1] = Difference(knots[n - 2], knots[n - 1]);
+  for (size_t k = 1; k + 1 < n; ++k) {
+    // Second-order accurate for uneven spacing: weight each side by the other's span.
+    const double dt_prev = Seconds(knots[k].t_us - knots[k - 1].t_us);
+    const double dt_next = Seconds(knots[k + 1].t_us - knots[k].t_us);
+    w[k] = (dt_next * Difference(knots[k - 1], knots[k]) +
+            dt_prev * Difference(knots[k], knots[k + 1])) /
+           (dt_prev + dt_next);
+  }
+  return w;
+}
+
+SE3 InterpolateWnoa(const StampedPose& a, const Vector6d& w_a, const StampedPose& b,
+                    const Vector6d& w_b, int64_t t_us) {
+  if (t_us == a.t_us) return a.T_vi;
+  if (t_us == b.t_us) return b.T_vi;
+  const double T = Seconds(b.t_us - a.t_us);
+  const double tau = Seconds(t_us - a.t_us);
+  // Scalar factors of the WNOA transition Phi and covariance Q (Qc cancels).
+  Eigen::Matrix2d Q_tau, Q_T, Phi_T_tau, Phi_tau_a, Phi_T_a;
+  Q_tau << tau * tau * tau / 3.0, tau * tau / 2.0, tau * tau / 2.0, tau;
+  Q_T << T * T * T / 3.0, T * T / 2.0, T * T / 2.0, T;
+  Phi_T_tau << 1.0, T - tau, 0.0, 1.0;
+  Phi_tau_a << 1.0, tau, 0.0, 1.0;
+  Phi_T_a << 1.0, T, 0.0, 1.0;
+  const Eigen::Matrix2d Omega = Q_tau * Phi_T_tau.transpose() * Q_T.inverse();
+  const Eigen::Matrix2d Lambda = Phi_tau_a - Omega * Phi_T_a;
+
+  const Vector6d xi_ba = (b.T_vi * a.T_vi.Inverse()).Log();
+  const Vector6d xi_dot_b = SE3::LeftJacobianInverse(xi_ba) * w_b;
+  // Pose row of gamma(tau): the local state at a is [0; w_a].
+  const Vector6d xi_tau = Lambda(0, 1) * w_a + Omega(0, 0) * xi_ba + Omega(0, 1) * xi_dot_b;
+  return SE3::Exp(xi_tau) * a.T_vi;
+}
+
+Result<std::vector<SE3>> InterpolatePoses(std::span<const StampedPose> knots,
+                                          std::span<const int64_t> query_t_us,
+                                          double max_extrapolation_s) {
+  if (knots.empty()) return Error{"no poses to interpolate"};
+  for (size_t k = 1; k < knots.size(); ++k) {
+    if (knots[k].t_us <= knots[k - 1].t_us) {
+      return Error{fmt::format("pose times not increasing at index {} ({} after {})", k,
+                               knots[k].t_us, knots[k - 1].t_us)};
+    }
+  }
+  const std::vector<Vector6d> w = FiniteDifferenceVelocities(knots);
+  const auto max_extra_us = static_cast<int64_t>(max_extrapolation_s * 1e6);
+  const auto before = [](const StampedPose& p, int64_t t) { return p.t_us < t; };
+
+  std::vector<SE3> out;
+  out.reserve(query_t_us.size());
+  for (const int64_t t : query_t_us) {
+    const auto it = std::lower_bound(knots.begin(), knots.end(), t, before);
+    if (it != knots.end() && it->t_us == t) {
+      out.push_back(it->T_vi);
+      continue;
+    }
+    if (knots.size() < 2) {
+      return Error{fmt::format("time {} us: a single pose (at {} us) cannot be interpolated", t,
+                               knots.front().t_us)};
+    }
+    if (it == knots.begin() || it == knots.end()) {
+      const size_t k = it == knots.begin() ? 0 : knots.size() - 1;
+      const int64_t dt_us = t - knots[k].t_us;
+      if (std::abs(dt_us) > max_extra_us) {
+        return Error{fmt::format(
+            "time {} us lies {:.3f} s outside the poses ({} .. {} us); at most {:.3f} s of "
+            "extrapolation is allowed",
+            t, std::abs(Seconds(dt_us)), knots.front().t_us, knots.back().t_us,
+            max_extrapolation_s)};
+      }
+      out.push_back(SE3::Exp(Seconds(dt_us) * w[k]) * knots[k].T_vi);
+      continue;
+    }
+    const size_t b = static_cast<size_t>(it - knots.begin());
+    out.push_back(InterpolateWnoa(knots[b - 1], w[b - 1], knots[b], w[b], t));
+  }
+  return out;
+}
+
+}  // namespace whiteout::eval
