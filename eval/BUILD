@@ -38,8 +38,8 @@ cc_library(
     deps = [
         ":stamped_pose",
         "//core/base:result",
+        "//core/estimation:wnoa_trajectory",
         "//core/geometry",
-        "@eigen",
         "@fmt",
     ],
 )

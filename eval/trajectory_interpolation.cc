@@ -2,8 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <Eigen/LU>
 #include <algorithm>
+#include <cstdlib>
+
+#include "core/estimation/wnoa_trajectory.h"
 
 namespace whiteout::eval {
 namespace {
@@ -41,23 +43,9 @@ SE3 InterpolateWnoa(const StampedPose& a, const Vector6d& w_a, const StampedPose
                     const Vector6d& w_b, int64_t t_us) {
   if (t_us == a.t_us) return a.T_vi;
   if (t_us == b.t_us) return b.T_vi;
-  const double T = Seconds(b.t_us - a.t_us);
-  const double tau = Seconds(t_us - a.t_us);
-  // Scalar factors of the WNOA transition Phi and covariance Q (Qc cancels).
-  Eigen::Matrix2d Q_tau, Q_T, Phi_T_tau, Phi_tau_a, Phi_T_a;
-  Q_tau << tau * tau * tau / 3.0, tau * tau / 2.0, tau * tau / 2.0, tau;
-  Q_T << T * T * T / 3.0, T * T / 2.0, T * T / 2.0, T;
-  Phi_T_tau << 1.0, T - tau, 0.0, 1.0;
-  Phi_tau_a << 1.0, tau, 0.0, 1.0;
-  Phi_T_a << 1.0, T, 0.0, 1.0;
-  const Eigen::Matrix2d Omega = Q_tau * Phi_T_tau.transpose() * Q_T.inverse();
-  const Eigen::Matrix2d Lambda = Phi_tau_a - Omega * Phi_T_a;
-
-  const Vector6d xi_ba = (b.T_vi * a.T_vi.Inverse()).Log();
-  const Vector6d xi_dot_b = SE3::LeftJacobianInverse(xi_ba) * w_b;
-  // Pose row of gamma(tau): the local state at a is [0; w_a].
-  const Vector6d xi_tau = Lambda(0, 1) * w_a + Omega(0, 0) * xi_ba + Omega(0, 1) * xi_dot_b;
-  return SE3::Exp(xi_tau) * a.T_vi;
+  // Times relative to the first knot: Unix seconds as doubles would lose microseconds.
+  const estimation::WnoaInterpolator gp({0.0, a.T_vi, w_a}, {Seconds(b.t_us - a.t_us), b.T_vi, w_b});
+  return gp.Pose(Seconds(t_us - a.t_us));
 }
 
 Result<std::vector<SE3>> InterpolatePoses(std::span<const StampedPose> knots,
@@ -96,7 +84,9 @@ Result<std::vector<SE3>> InterpolatePoses(std::span<const StampedPose> knots,
             t, std::abs(Seconds(dt_us)), knots.front().t_us, knots.back().t_us,
             max_extrapolation_s)};
       }
-      out.push_back(SE3::Exp(Seconds(dt_us) * w[k]) * knots[k].T_vi);
+      // The GP mean outside its knots is constant-velocity extrapolation.
+      const size_t a = k == 0 ? 0 : k - 1;
+      out.push_back(InterpolateWnoa(knots[a], w[a], knots[a + 1], w[a + 1], t));
       continue;
     }
     const size_t b = static_cast<size_t>(it - knots.begin());

@@ -2,8 +2,8 @@
 // white-noise-on-acceleration (constant-velocity) prior, as the devkit's
 // `interpolate_poses`: between two knots (T1, w1, t1), (T2, w2, t2) the local state
 // gamma(tau) = Lambda(tau) [0; w1] + Omega(tau) [Log(T2 inv(T1)); J^-1 w2] and
-// T(tau) = Exp(gamma_pose(tau)) T1. Qc cancels from Lambda and Omega, so the result
-// does not depend on it. Knot velocities come from finite differences in the Lie
+// T(tau) = Exp(gamma_pose(tau)) T1 (core/estimation's WnoaInterpolator). Qc cancels
+// from Lambda and Omega, so the result does not depend on it. Knot velocities come from finite differences in the Lie
 // algebra of neighbouring poses (central where both neighbours exist); for a
 // trajectory of constant body velocity the interpolation is exact.
 #pragma once
