@@ -84,3 +84,15 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# Acceptance test on the real ground truth of two drives (../shared/data/boreas-gt).
+cc_test(
+    name = "real_ground_truth_test",
+    size = "small",
+    srcs = ["real_ground_truth_test.cc"],
+    deps = [
+        ":pose_csv",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
