@@ -1,4 +1,4 @@
-load("@rules_cc//cc:defs.bzl", "cc_library")
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -6,4 +6,20 @@ cc_library(
     name = "point_cloud",
     hdrs = ["point_cloud.h"],
     deps = ["@eigen"],
+)
+
+cc_library(
+    name = "voxel_hash_map",
+    srcs = ["voxel_hash_map.cc"],
+    hdrs = ["voxel_hash_map.h"],
+    deps = ["@eigen"],
+)
+
+cc_test(
+    name = "voxel_hash_map_test",
+    srcs = ["voxel_hash_map_test.cc"],
+    deps = [
+        ":voxel_hash_map",
+        "//third_party:doctest_main",
+    ],
 )

@@ -1,0 +1,160 @@
+#include "core/cloud/voxel_hash_map.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace whiteout::cloud {
+
+VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
+    : config_(config), inv_voxel_(static_cast<float>(1.0 / config.voxel_size_m)) {
+  config_.max_points_per_voxel = std::max(1, config_.max_points_per_voxel);
+  Rehash(1024);
+}
+
+void VoxelHashMap::Reserve(size_t num_voxels) {
+  const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+  points_.reserve(num_voxels * cap);
+  counts_.reserve(num_voxels);
+  block_keys_.reserve(num_voxels);
+  size_t want = 1024;
+  while (want < 2 * num_voxels) want <<= 1;
+  if (want > slots_.size()) Rehash(want);
+}
+
+void VoxelHashMap::Clear() {
+  points_.clear();
+  counts_.clear();
+  block_keys_.clear();
+  num_points_ = 0;
+  for (Slot& s : slots_) s.block = -1;
+}
+
+VoxelHashMap::Key VoxelHashMap::KeyOf(const Eigen::Vector3f& p) const {
+  return {static_cast<int32_t>(std::floor(p.x() * inv_voxel_)),
+          static_cast<int32_t>(std::floor(p.y() * inv_voxel_)),
+          static_cast<int32_t>(std::floor(p.z() * inv_voxel_))};
+}
+
+uint64_t VoxelHashMap::Hash(const Key& k) {
+  // Teschner et al. spatial hash, then a multiplicative mix so low bits are usable.
+  const uint64_t h = (static_cast<uint64_t>(static_cast<uint32_t>(k.x)) * 73856093u) ^
+                     (static_cast<uint64_t>(static_cast<uint32_t>(k.y)) * 19349669u) ^
+                     (static_cast<uint64_t>(static_cast<uint32_t>(k.z)) * 83492791u);
+  return h * 0x9E3779B97F4A7C15ull >> 17;
+}
+
+int32_t VoxelHashMap::Find(const Key& k) const {
+  const size_t mask = slots_.size() - 1;
+  for (size_t i = Hash(k) & mask;; i = (i + 1) & mask) {
+    const Slot& s = slots_[i];
+    if (s.block < 0) return -1;
+    if (s.key == k) return s.block;
+  }
+}
+
+int32_t VoxelHashMap::FindOrInsert(const Key& k) {
+  if (2 * (counts_.size() + 1) > slots_.size()) Rehash(2 * slots_.size());
+  const size_t mask = slots_.size() - 1;
+  for (size_t i = Hash(k) & mask;; i = (i + 1) & mask) {
+    Slot& s = slots_[i];
+    if (s.block >= 0) {
+      if (s.key == k) return s.block;
+      continue;
+    }
+    s.key = k;
+    s.block = static_cast<int32_t>(counts_.size());
+    counts_.push_back(0);
+    block_keys_.push_back(k);
+    points_.resize(points_.size() + static_cast<size_t>(config_.max_points_per_voxel));
+    return s.block;
+  }
+}
+
+void VoxelHashMap::Rehash(size_t num_slots) {
+  slots_.assign(num_slots, Slot{{0, 0, 0}, -1});
+  const size_t mask = num_slots - 1;
+  for (size_t b = 0; b < block_keys_.size(); ++b) {
+    size_t i = Hash(block_keys_[b]) & mask;
+    while (slots_[i].block >= 0) i = (i + 1) & mask;
+    slots_[i] = Slot{block_keys_[b], static_cast<int32_t>(b)};
+  }
+}
+
+bool VoxelHashMap::Add(const MapPoint& p) {
+  if (!p.position.allFinite()) return false;
+  const int32_t b = FindOrInsert(KeyOf(p.position));
+  const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+  int32_t& count = counts_[static_cast<size_t>(b)];
+  if (count >= config_.max_points_per_voxel) return false;
+  MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+  if (config_.min_point_spacing_m > 0.0) {
+    const float min_sq = static_cast<float>(config_.min_point_spacing_m * config_.min_point_spacing_m);
+    for (int i = 0; i < count; ++i)
+      if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
+  }
+  block[count++] = p;
+  ++num_points_;
+  return true;
+}
+
+void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_distance_m) {
+  const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+  const double v = config_.voxel_size_m;
+  const double max_sq = max_distance_m * max_distance_m;
+  size_t kept = 0;
+  num_points_ = 0;
+  for (size_t b = 0; b < counts_.size(); ++b) {
+    const Key& k = block_keys_[b];
+    const Eigen::Vector3d c((k.x + 0.5) * v, (k.y + 0.5) * v, (k.z + 0.5) * v);
+    if ((c - center).squaredNorm() > max_sq) continue;
+    if (kept != b) {
+      block_keys_[kept] = k;
+      counts_[kept] = counts_[b];
+      std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
+                  points_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
+    }
+    num_points_ += static_cast<size_t>(counts_[kept]);
+    ++kept;
+  }
+  block_keys_.resize(kept);
+  counts_.resize(kept);
+  points_.resize(kept * cap);
+  Rehash(slots_.size());
+}
+
+VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q,
+                                             float max_distance_m) const {
+  Neighbor best;
+  float best_sq = max_distance_m * max_distance_m;
+  const Key k = KeyOf(q);
+  const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+  for (int32_t dx = -1; dx <= 1; ++dx) {
+    for (int32_t dy = -1; dy <= 1; ++dy) {
+      for (int32_t dz = -1; dz <= 1; ++dz) {
+        const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
+        if (b < 0) continue;
+        const MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+        const int32_t n = counts_[static_cast<size_t>(b)];
+        for (int32_t i = 0; i < n; ++i) {
+          const float d = (block[i].position - q).squaredNorm();
+          if (d <= best_sq) {
+            best_sq = d;
+            best.point = &block[i];
+          }
+        }
+      }
+    }
+  }
+  best.distance_sq_m2 = best.point ? best_sq : 0.0f;
+  return best;
+}
+
+std::vector<MapPoint> VoxelHashMap::Points() const {
+  std::vector<MapPoint> out;
+  out.reserve(num_points_);
+  ForEachPoint([&](const MapPoint& p) { out.push_back(p); });
+  return out;
+}
+
+}  // namespace whiteout::cloud

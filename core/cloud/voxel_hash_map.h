@@ -1,0 +1,86 @@
+// A running map for ICP association (KISS-ICP style): a hash from voxel to a small fixed
+// block of points. Storage is flat (one array of point blocks, one open-addressing table);
+// queries are const, thread-safe and never allocate.
+//
+// Nearest() searches the 27 voxels around the query's voxel, so any map point within
+// voxel_size_m of the query is found; pick voxel_size_m >= the association distance.
+// min_point_spacing_m downsamples on insertion: a point closer than that to a point already
+// in its voxel is dropped, and a full voxel accepts no more points.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace whiteout::cloud {
+
+struct MapPoint {
+  Eigen::Vector3f position = Eigen::Vector3f::Zero();  // metres, in the map frame
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();    // unit normal, zero when unknown
+  float score = 1.0f;                                   // planarity, 1 for radar
+};
+
+struct VoxelHashMapConfig {
+  double voxel_size_m = 1.0;
+  int max_points_per_voxel = 20;
+  double min_point_spacing_m = 0.0;
+};
+
+class VoxelHashMap {
+ public:
+  struct Neighbor {
+    const MapPoint* point = nullptr;  // nullptr when nothing lies within the distance
+    float distance_sq_m2 = 0.0f;
+  };
+
+  explicit VoxelHashMap(const VoxelHashMapConfig& config = {});
+
+  const VoxelHashMapConfig& config() const { return config_; }
+  void Reserve(size_t num_voxels);
+  void Clear();
+  // Returns true when the point was stored.
+  bool Add(const MapPoint& p);
+  // Drops every voxel whose centre is farther than max_distance_m from center.
+  void RemoveFarPoints(const Eigen::Vector3d& center, double max_distance_m);
+
+  size_t NumPoints() const { return num_points_; }
+  size_t NumVoxels() const { return counts_.size(); }
+  bool empty() const { return num_points_ == 0; }
+
+  Neighbor Nearest(const Eigen::Vector3f& q, float max_distance_m) const;
+
+  // Calls f(const MapPoint&) for every stored point.
+  template <typename F>
+  void ForEachPoint(F&& f) const {
+    const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+    for (size_t b = 0; b < counts_.size(); ++b)
+      for (int i = 0; i < counts_[b]; ++i) f(points_[b * cap + static_cast<size_t>(i)]);
+  }
+  std::vector<MapPoint> Points() const;
+
+ private:
+  struct Key {
+    int32_t x, y, z;
+    bool operator==(const Key& o) const { return x == o.x && y == o.y && z == o.z; }
+  };
+  struct Slot {
+    Key key;
+    int32_t block = -1;  // -1: empty
+  };
+
+  Key KeyOf(const Eigen::Vector3f& p) const;
+  static uint64_t Hash(const Key& k);
+  int32_t Find(const Key& k) const;
+  int32_t FindOrInsert(const Key& k);
+  void Rehash(size_t num_slots);
+
+  VoxelHashMapConfig config_;
+  float inv_voxel_;
+  std::vector<Slot> slots_;        // size is a power of two, load <= 1/2
+  std::vector<MapPoint> points_;   // block b holds points_[b*cap, b*cap + counts_[b])
+  std::vector<int32_t> counts_;
+  std::vector<Key> block_keys_;
+  size_t num_points_ = 0;
+};
+
+}  // namespace whiteout::cloud

@@ -1,0 +1,70 @@
+#include "core/cloud/voxel_hash_map.h"
+
+#include <doctest/doctest.h>
+
+#include <random>
+
+namespace whiteout::cloud {
+namespace {
+
+MapPoint At(float x, float y, float z) {
+  MapPoint p;
+  p.position = Eigen::Vector3f(x, y, z);
+  return p;
+}
+
+TEST_CASE("nearest neighbour agrees with brute force within the voxel size") {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<float> u(-20.0f, 20.0f);
+  VoxelHashMap map({1.0, 50, 0.0});
+  std::vector<MapPoint> all;
+  for (int i = 0; i < 5000; ++i) {
+    const MapPoint p = At(u(rng), u(rng), 0.1f * u(rng));
+    if (map.Add(p)) all.push_back(p);
+  }
+  CHECK(map.NumPoints() == all.size());
+  CHECK(all.size() > 4900);
+  for (int i = 0; i < 300; ++i) {
+    const Eigen::Vector3f q(u(rng), u(rng), 0.1f * u(rng));
+    float best = 1e30f;
+    for (const MapPoint& p : all) best = std::min(best, (p.position - q).squaredNorm());
+    const auto nn = map.Nearest(q, 1.0f);
+    if (best <= 1.0f) {
+      REQUIRE(nn.point != nullptr);
+      CHECK(nn.distance_sq_m2 == doctest::Approx(best));
+    } else {
+      CHECK(nn.point == nullptr);
+    }
+  }
+}
+
+TEST_CASE("voxels cap their point count and enforce the minimum spacing") {
+  VoxelHashMap map({1.0, 3, 0.2});
+  CHECK(map.Add(At(0.1f, 0.1f, 0.1f)));
+  CHECK_FALSE(map.Add(At(0.15f, 0.1f, 0.1f)));  // too close
+  CHECK(map.Add(At(0.5f, 0.1f, 0.1f)));
+  CHECK(map.Add(At(0.9f, 0.1f, 0.1f)));
+  CHECK_FALSE(map.Add(At(0.9f, 0.9f, 0.9f)));  // voxel full
+  CHECK(map.Add(At(1.1f, 0.1f, 0.1f)));        // next voxel
+  CHECK(map.NumPoints() == 4);
+  CHECK(map.NumVoxels() == 2);
+}
+
+TEST_CASE("removing far points keeps the near ones findable") {
+  VoxelHashMap map({1.0, 4, 0.0});
+  for (int i = -50; i <= 50; ++i) map.Add(At(static_cast<float>(i) + 0.5f, 0.5f, 0.5f));
+  CHECK(map.NumPoints() == 101);
+  map.RemoveFarPoints(Eigen::Vector3d(10.0, 0.0, 0.0), 20.0);
+  CHECK(map.NumPoints() == 40);  // voxel centres at x in [-9.5, 29.5]
+  CHECK(map.Nearest(Eigen::Vector3f(25.4f, 0.5f, 0.5f), 0.5f).point != nullptr);
+  CHECK(map.Nearest(Eigen::Vector3f(-30.5f, 0.5f, 0.5f), 0.9f).point == nullptr);
+  // Points can be added again after compaction.
+  CHECK(map.Add(At(-30.5f, 0.5f, 0.5f)));
+  CHECK(map.Nearest(Eigen::Vector3f(-30.4f, 0.5f, 0.5f), 0.5f).point != nullptr);
+  map.Clear();
+  CHECK(map.empty());
+  CHECK(map.Nearest(Eigen::Vector3f(25.4f, 0.5f, 0.5f), 0.5f).point == nullptr);
+}
+
+}  // namespace
+}  // namespace whiteout::cloud
