@@ -96,3 +96,29 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# calib/T_*.txt (4x4, row major) and a sequence's Calibration
+cc_library(
+    name = "calib_file",
+    srcs = ["calib_file.cc"],
+    hdrs = ["calib_file.h"],
+    deps = [
+        ":types",
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "//core/geometry",
+        "//sensors/boreas/internal:file_io",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "calib_file_test",
+    size = "small",
+    srcs = ["calib_file_test.cc"],
+    deps = [
+        ":calib_file",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
