@@ -105,13 +105,13 @@ void WnoaInterpolator::Local(const Coefficients& c, Vector6d* xi, Vector6d* xi_d
   if (dxi_dx1) {
     *dxi_dx1 = c.psi11 * dxi21_dx1_ + c.psi12 * dg_dx1_;
     dxi_dx1->rightCols<6>().diagonal().array() += c.lam12;
-    *dxi_dx2 = c.psi11 * dxi21_dx2_ + c.psi12 * dg_dx2_;
   }
+  if (dxi_dx2) *dxi_dx2 = c.psi11 * dxi21_dx2_ + c.psi12 * dg_dx2_;
   if (dxidot_dx1) {
     *dxidot_dx1 = c.psi21 * dxi21_dx1_ + c.psi22 * dg_dx1_;
     dxidot_dx1->rightCols<6>().diagonal().array() += c.lam22;
-    *dxidot_dx2 = c.psi21 * dxi21_dx2_ + c.psi22 * dg_dx2_;
   }
+  if (dxidot_dx2) *dxidot_dx2 = c.psi21 * dxi21_dx2_ + c.psi22 * dg_dx2_;
 }
 
 SE3 WnoaInterpolator::Pose(double t_s) const { return Pose(t_s, nullptr, nullptr); }
@@ -121,53 +121,53 @@ Vector6d WnoaInterpolator::Velocity(double t_s) const {
 }
 
 SE3 WnoaInterpolator::Pose(double t_s, Matrix6x12d* dT_dx1, Matrix6x12d* dT_dx2) const {
-  const bool jac = dT_dx1 != nullptr && dT_dx2 != nullptr;
   if (span_s_ < kMinSpan_s || t_s >= s2_.t_s) {
-    if (jac) dT_dx1->setZero();
-    return Extrapolate(s2_, t_s - s2_.t_s, jac ? dT_dx2 : nullptr);
+    if (dT_dx1) dT_dx1->setZero();
+    return Extrapolate(s2_, t_s - s2_.t_s, dT_dx2);
   }
   if (t_s <= s1_.t_s) {
-    if (jac) dT_dx2->setZero();
-    return Extrapolate(s1_, t_s - s1_.t_s, jac ? dT_dx1 : nullptr);
+    if (dT_dx2) dT_dx2->setZero();
+    return Extrapolate(s1_, t_s - s1_.t_s, dT_dx1);
   }
   const Coefficients c = CoefficientsAt(t_s);
   Vector6d xi;
   Matrix6x12d dxi_dx1, dxi_dx2;
-  Local(c, &xi, nullptr, jac ? &dxi_dx1 : nullptr, jac ? &dxi_dx2 : nullptr, nullptr, nullptr);
+  Local(c, &xi, nullptr, dT_dx1 ? &dxi_dx1 : nullptr, dT_dx2 ? &dxi_dx2 : nullptr, nullptr,
+        nullptr);
   const SE3 T_tau1 = SE3::Exp(xi);
-  if (jac) {
+  if (dT_dx1 || dT_dx2) {
     // Exp(xi + dxi) Exp(d1) T1 ~= Exp(J(xi) dxi + Ad(Exp(xi)) d1) Exp(xi) T1.
     const Matrix6d J = SE3::LeftJacobian(xi);
-    *dT_dx1 = J * dxi_dx1;
-    dT_dx1->leftCols<6>() += T_tau1.Adjoint();
-    *dT_dx2 = J * dxi_dx2;
+    if (dT_dx1) {
+      dT_dx1->noalias() = J * dxi_dx1;
+      dT_dx1->leftCols<6>() += T_tau1.Adjoint();
+    }
+    if (dT_dx2) dT_dx2->noalias() = J * dxi_dx2;
   }
   return T_tau1 * s1_.T_rk;
 }
 
 Vector6d WnoaInterpolator::Velocity(double t_s, Matrix6x12d* dw_dx1,
                                     Matrix6x12d* dw_dx2) const {
-  const bool jac = dw_dx1 != nullptr && dw_dx2 != nullptr;
   if (span_s_ < kMinSpan_s || t_s >= s2_.t_s || t_s <= s1_.t_s) {
     const bool second = span_s_ < kMinSpan_s || t_s >= s2_.t_s;
-    if (jac) {
-      dw_dx1->setZero();
-      dw_dx2->setZero();
-      (second ? dw_dx2 : dw_dx1)->rightCols<6>().setIdentity();
-    }
+    if (dw_dx1) dw_dx1->setZero();
+    if (dw_dx2) dw_dx2->setZero();
+    Matrix6x12d* owner = second ? dw_dx2 : dw_dx1;
+    if (owner) owner->rightCols<6>().setIdentity();
     return second ? s2_.w : s1_.w;
   }
   const Coefficients c = CoefficientsAt(t_s);
   Vector6d xi, xi_dot;
   Matrix6x12d dxi_dx1, dxi_dx2, dxd_dx1, dxd_dx2;
-  Local(c, &xi, &xi_dot, jac ? &dxi_dx1 : nullptr, jac ? &dxi_dx2 : nullptr,
-        jac ? &dxd_dx1 : nullptr, jac ? &dxd_dx2 : nullptr);
+  Local(c, &xi, &xi_dot, dw_dx1 ? &dxi_dx1 : nullptr, dw_dx2 ? &dxi_dx2 : nullptr,
+        dw_dx1 ? &dxd_dx1 : nullptr, dw_dx2 ? &dxd_dx2 : nullptr);
   const Matrix6d J = SE3::LeftJacobian(xi);
-  if (jac) {
+  if (dw_dx1 || dw_dx2) {
     // w(tau) = J(xi) xi_dot.
     const Matrix6d N = internal::LeftJacobianTimesVectorDerivative(xi, xi_dot);
-    *dw_dx1 = N * dxi_dx1 + J * dxd_dx1;
-    *dw_dx2 = N * dxi_dx2 + J * dxd_dx2;
+    if (dw_dx1) dw_dx1->noalias() = N * dxi_dx1 + J * dxd_dx1;
+    if (dw_dx2) dw_dx2->noalias() = N * dxi_dx2 + J * dxd_dx2;
   }
   return J * xi_dot;
 }

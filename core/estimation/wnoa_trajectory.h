@@ -59,7 +59,8 @@ class WnoaInterpolator {
   SE3 Pose(double t_s) const;
   Vector6d Velocity(double t_s) const;
 
-  // Pose at t and dT/dx1, dT/dx2 (left perturbation of the interpolated pose).
+  // Pose at t and dT/dx1, dT/dx2 (left perturbation of the interpolated pose); either
+  // Jacobian pointer may be null.
   SE3 Pose(double t_s, Matrix6x12d* dT_dx1, Matrix6x12d* dT_dx2) const;
   // Velocity at t and dw/dx1, dw/dx2.
   Vector6d Velocity(double t_s, Matrix6x12d* dw_dx1, Matrix6x12d* dw_dx2) const;

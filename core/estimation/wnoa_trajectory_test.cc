@@ -45,8 +45,9 @@ constexpr double kStep = 1e-6;
 
 TEST_CASE("series derivatives of J v and J^-1 v match numeric differentiation") {
   std::mt19937 rng(7);
-  for (int trial = 0; trial < 5; ++trial) {
-    const Vector6d xi = RandomVec(rng, 2.0, 0.6);
+  for (int trial = 0; trial < 8; ++trial) {
+    Vector6d xi = RandomVec(rng, 2.0, trial < 4 ? 0.6 : 0.05);
+    if (trial == 7) xi.tail<3>().setZero();  // pure translation: the series is finite
     const Vector6d v = RandomVec(rng, 5.0, 0.5);
     const Matrix6d A = internal::LeftJacobianTimesVectorDerivative(xi, v);
     const Matrix6d B = internal::LeftJacobianInverseTimesVectorDerivative(xi, v);
