@@ -1,0 +1,64 @@
+// Parameters of the spinning FMCW radar model (Navtech CIR304-H by default).
+#pragma once
+
+#include <cstdint>
+
+#include "core/base/result.h"
+
+namespace whiteout::sim {
+
+struct RadarConfig {
+  // Scan geometry and output format.
+  int num_azimuths = 400;         // per sweep, evenly spaced, each with its own time
+  int num_bins = 3360;            // range bins per azimuth
+  double resolution_m = 0.0596;   // metres per bin
+  double range_offset_m = -0.31;  // range_m = bin * resolution + offset (Navtech)
+  int64_t sweep_us = 250000;      // 4 Hz
+
+  // Antenna: Gaussian horizontal pattern; a wide vertical fan sampled by rays.
+  double beamwidth_azimuth_deg = 1.8;  // one-way -3 dB width
+  double fan_min_elevation_deg = -8.0;
+  double fan_max_elevation_deg = 8.0;
+  double fan_fwhm_deg = 14.0;          // elevation gain falls off across the fan
+  int rays_azimuth = 3;                // rays across the beam (jittered per azimuth)
+  int rays_elevation = 5;              // rays across the fan (jittered per azimuth)
+  int max_hits_per_ray = 4;            // surfaces summed along each ray
+
+  // Signal chain. Powers are relative to the receiver noise floor.
+  double snr_at_10m_db = 42.0;      // reflectivity-1 surface filling the beam at 10 m, normal
+  double range_exponent = 2.0;      // net fall-off after the receiver's range gain
+  double incidence_exponent = 1.0;  // cos(incidence)^k
+  double range_sigma_m = 0.08;      // main lobe of the range response (range spread)
+  double range_sidelobe_db = -28.0; // range (FFT window) sidelobes, exponential skirt
+  double range_sidelobe_extent_m = 1.2;
+  double azimuth_sidelobe_db = -32.0;   // antenna sidelobes: strong returns leak sideways
+  int azimuth_sidelobe_halfwidth = 12;  // azimuths either side
+  double ghost_db = -20.0;          // double-bounce (radar-target-vehicle-target) at 2R
+  double ghost_min_snr_db = 25.0;   // only returns this strong make a visible ghost
+  double feedthrough_db = 28.0;     // transmitter leakage at zero range
+  double feedthrough_extent_m = 0.6;
+  int noise_looks = 2;              // the receiver averages looks: Gamma(looks) noise
+  double ambient_noise_db = 1.5;    // smooth (value-noise) variation of the noise floor
+  double azimuth_gain_jitter_db = 0.4;
+
+  // 8-bit output: counts = noise_counts + 10 log10(P / noise) / db_per_count, clamped
+  // to [0, 255] (saturation).
+  double noise_counts = 26.0;
+  double db_per_count = 0.42;
+
+  // Doppler distortion: range += beta * (radial velocity of the sensor toward the target).
+  double doppler_beta_s = 0.049;
+
+  double MaxRangeM() const { return num_bins * resolution_m + range_offset_m; }
+  int64_t AzimuthPeriodUs() const { return sweep_us / num_azimuths; }
+
+  // The Boreas Navtech CIR304-H before the 2021-09 upgrade (0.0596 m x 3360 bins).
+  static RadarConfig BoreasCir304();
+  // The RADIATE Navtech CTS350-X: 576 bins of 0.173611 m.
+  static RadarConfig RadiateCts350x();
+};
+
+// Checks a configuration; the message names the bad field.
+Status ValidateRadarConfig(const RadarConfig& config);
+
+}  // namespace whiteout::sim

@@ -1,0 +1,27 @@
+// What the radar model needs from a scene: every surface along a ray, with its radar
+// properties. A World (Embree) implements it through WorldRadarScene; tests use tiny
+// analytic scenes.
+#pragma once
+
+#include <Eigen/Core>
+#include <span>
+
+namespace whiteout::sim {
+
+struct RadarHit {
+  float range_m = 0;
+  float cos_incidence = 1;  // |cos| of the angle between ray and surface normal
+  float reflectivity = 0;   // backscatter per unit area, relative
+  float transmission = 0;   // fraction of power passing on to surfaces behind
+};
+
+class RadarScene {
+ public:
+  virtual ~RadarScene() = default;
+  // Up to out.size() surfaces along the ray (scene frame, unit direction) within far_m,
+  // in increasing range; returns how many were written. Must be thread-safe.
+  virtual int Trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit, float far_m,
+                    std::span<RadarHit> out) const = 0;
+};
+
+}  // namespace whiteout::sim
