@@ -1,4 +1,4 @@
-load("@rules_cc//cc:defs.bzl", "cc_binary", "cc_library")
+load("@rules_cc//cc:defs.bzl", "cc_binary", "cc_library", "cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -10,14 +10,33 @@ cc_library(
     hdrs = ["command.h"],
 )
 
+cc_library(
+    name = "cli_args",
+    srcs = ["cli_args.cc"],
+    hdrs = ["cli_args.h"],
+    deps = ["//core/base:result"],
+)
+
+cc_test(
+    name = "cli_args_test",
+    srcs = ["cli_args_test.cc"],
+    deps = [":cli_args", "//third_party:doctest_main"],
+)
+
 cc_binary(
     name = "whiteout",
     srcs = [
         "commands.cc",
         "main.cc",
+        "odometry_command.cc",
     ],
     deps = [
+        ":cli_args",
         ":command",
+        "//apps/runner:odometry_runner",
+        "//core/base:atomic_file",
+        "//eval:odometry_file",
+        "//sensors/sequence:boreas_folder",
         "@fmt",
     ],
 )

@@ -5,12 +5,13 @@
 
 namespace whiteout::apps {
 
+int RunOdometryCommand(int argc, char** argv);
+
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
       {"sim", "write a simulated Boreas sequence along a real or synthetic route", nullptr,
        "the simulator (sim/)"},
-      {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", nullptr,
-       "CT-ICP odometry (core/estimation)"},
+      {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", RunOdometryCommand},
       {"register", "point-to-plane registration of two PLY clouds", nullptr,
        "point-to-plane ICP (core/estimation)"},
       {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,

@@ -20,3 +20,27 @@ cc_test(
     srcs = ["config_yaml_test.cc"],
     deps = [":config_yaml", "//third_party:doctest_main"],
 )
+
+cc_library(
+    name = "odometry_runner",
+    srcs = [
+        "odometry_config.cc",
+        "odometry_runner.cc",
+    ],
+    hdrs = [
+        "config_binders.h",
+        "odometry_config.h",
+        "odometry_runner.h",
+    ],
+    deps = [
+        ":config_yaml",
+        "//core/base:result",
+        "//core/cloud:voxel_hash_map",
+        "//core/estimation:ct_icp",
+        "//core/geometry",
+        "//eval:stamped_pose",
+        "//sensors/lidar",
+        "//sensors/radar",
+        "//sensors/sequence",
+    ],
+)

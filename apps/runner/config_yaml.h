@@ -39,6 +39,11 @@ class YamlFieldReader {
     }
   }
 
+  // A binder found the value of `key` unacceptable (e.g. an unknown enum name).
+  void Invalid(const char* key, const std::string& message) {
+    errors_.push_back(where_ + "." + key + ": " + message);
+  }
+
   // Keys present in the file that no field claimed.
   void CheckUnknownKeys() {
     if (!section_.IsMap()) return;
@@ -84,6 +89,7 @@ class YamlFieldReader {
 class YamlFieldWriter {
  public:
   explicit YamlFieldWriter(YAML::Node& section) : section_(section) {}
+  void Invalid(const char*, const std::string&) {}
   template <typename T>
   void operator()(const char* key, T& field) {
     if constexpr (std::is_base_of_v<Eigen::MatrixBase<T>, T>) {

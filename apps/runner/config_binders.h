@@ -1,0 +1,89 @@
+// Field lists of every module's config struct, for YAML overrides and the effective
+// configuration (see config_yaml.h). One binder per struct; names match the fields.
+#pragma once
+
+#include <algorithm>
+#include <string>
+
+#include "apps/runner/odometry_config.h"
+#include "core/estimation/ct_icp.h"
+#include "sensors/lidar/lidar_preprocess_config.h"
+#include "sensors/radar/radar_detect_config.h"
+
+namespace whiteout::runner {
+
+template <class V>
+void BindFields(V& v, lidar::LidarPreprocessConfig& c) {
+  v("max_range_m", c.max_range_m);
+  v("voxel_size_m", c.voxel_size_m);
+  v("neighbour_radius_m", c.neighbour_radius_m);
+  v("max_samples_per_cell", c.max_samples_per_cell);
+  v("min_neighbours", c.min_neighbours);
+  v("min_score", c.min_score);
+  v("max_points", c.max_points);
+}
+
+// The CFAR statistic and the loss kind are spelled as strings in YAML.
+template <class V>
+void BindFields(V& v, radar::RadarDetectConfig& c) {
+  std::string statistic = c.statistic == radar::CfarStatistic::kGreatestOf ? "go" : "ca";
+  v("statistic", statistic);
+  if (statistic != "ca" && statistic != "go")
+    v.Invalid("statistic", "'" + statistic + "' is not one of ca, go");
+  c.statistic = statistic == "ca" ? radar::CfarStatistic::kCellAveraging
+                                  : radar::CfarStatistic::kGreatestOf;
+  v("window_bins", c.window_bins);
+  v("guard_bins", c.guard_bins);
+  v("a", c.a);
+  v("b", c.b);
+  v("min_range_m", c.min_range_m);
+  v("max_range_m", c.max_range_m);
+}
+
+std::string LossName(estimation::LossKind kind);
+// False (and *kind untouched) for an unknown name.
+bool ParseLossName(const std::string& name, estimation::LossKind* kind);
+
+template <class V>
+void BindFields(V& v, estimation::CtIcpConfig& c) {
+  std::string residual =
+      c.residual == estimation::IcpResidual::kPointToPlane ? "point_to_plane" : "point_to_point";
+  v("residual", residual);
+  if (residual != "point_to_plane" && residual != "point_to_point")
+    v.Invalid("residual", "'" + residual + "' is not one of point_to_plane, point_to_point");
+  c.residual = residual == "point_to_point" ? estimation::IcpResidual::kPointToPoint
+                                            : estimation::IcpResidual::kPointToPlane;
+  v("qc_diag", c.qc_diag);
+  v("max_iterations", c.max_iterations);
+  v("first_num_steps", c.first_num_steps);
+  v("initial_max_pairing_dist_m", c.initial_gates.max_pairing_dist_m);
+  v("initial_max_planar_dist_m", c.initial_gates.max_planar_dist_m);
+  v("max_pairing_dist_m", c.gates.max_pairing_dist_m);
+  v("max_planar_dist_m", c.gates.max_planar_dist_m);
+  v("info_floor", c.info_floor);
+  v("point_to_point_info", c.point_to_point_info);
+  std::string loss = LossName(c.loss.kind);
+  v("loss", loss);
+  if (!ParseLossName(loss, &c.loss.kind))
+    v.Invalid("loss", "'" + loss + "' is not one of l2, huber, cauchy, geman_mcclure, truncated");
+  v("loss_k", c.loss.k);
+  v("planar_motion", c.planar_motion);
+  v("doppler", c.doppler);
+  v("doppler_beta", c.doppler_beta);
+  v("convergence_trans_m", c.convergence.trans_m);
+  v("convergence_rot_deg", c.convergence.rot_deg);
+  v("convergence_averaging_num_steps", c.convergence.averaging_num_steps);
+  int min_matched = static_cast<int>(c.min_matched_points);
+  v("min_matched_points", min_matched);
+  c.min_matched_points = static_cast<size_t>(std::max(0, min_matched));
+}
+
+template <class V>
+void BindFields(V& v, OdometryMapConfig& c) {
+  v("voxel_size_m", c.voxel_size_m);
+  v("min_point_spacing_m", c.min_point_spacing_m);
+  v("max_points_per_voxel", c.max_points_per_voxel);
+  v("max_distance_m", c.max_distance_m);
+}
+
+}  // namespace whiteout::runner

@@ -1,0 +1,196 @@
+#include "apps/runner/odometry_runner.h"
+
+#include <chrono>
+
+#include "core/cloud/voxel_hash_map.h"
+#include "core/estimation/ct_icp.h"
+#include "core/estimation/wnoa_trajectory.h"
+#include "sensors/lidar/lidar_preprocess.h"
+#include "sensors/radar/radar_detect.h"
+
+namespace whiteout::runner {
+namespace {
+
+using estimation::TrajectoryState;
+using geometry::SE3;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Feature extraction for one frame of either sensor.
+class FeatureSource {
+ public:
+  FeatureSource(const sensors::Sequence& seq, const OdometryConfig& c)
+      : seq_(seq), sensor_(c.sensor), lidar_(c.lidar), radar_(c.radar) {}
+
+  Result<cloud::PointCloud> Frame(size_t index) {
+    if (sensor_ == sensors::Sensor::kLidar) {
+      auto scan = seq_.Lidar(index);
+      if (!scan.ok()) return scan.error();
+      auto out = lidar_.Process(*scan);
+      if (!out.ok()) return Error{seq_.Name() + " lidar frame " + std::to_string(index) + ": " +
+                                  out.error().message};
+      return out;
+    }
+    auto scan = seq_.Radar(index);
+    if (!scan.ok()) return scan.error();
+    auto out = radar_.Detect(*scan);
+    if (!out.ok()) return Error{seq_.Name() + " radar frame " + std::to_string(index) + ": " +
+                                out.error().message};
+    return out;
+  }
+
+ private:
+  const sensors::Sequence& seq_;
+  sensors::Sensor sensor_;
+  lidar::LidarPreprocessor lidar_;
+  radar::RadarDetector radar_;
+};
+
+void AddToMap(const cloud::PointCloud& undistorted_k, cloud::VoxelHashMap* map) {
+  for (const auto& p : undistorted_k.points) {
+    cloud::MapPoint m;
+    m.position = p.position;
+    m.normal = p.normal;
+    m.score = p.score;
+    map->Add(m);
+  }
+}
+
+cloud::PointCloud RigidlyTransformed(const cloud::PointCloud& scan, const SE3& T) {
+  cloud::PointCloud out = scan;
+  const Eigen::Matrix3f C = T.Rotation().Matrix().cast<float>();
+  const Eigen::Vector3f t = T.Translation().cast<float>();
+  for (auto& p : out.points) {
+    p.position = C * p.position + t;
+    p.normal = C * p.normal;
+  }
+  return out;
+}
+
+}  // namespace
+
+SE3 ApplanixFromVehicle() {
+  Eigen::Matrix3d C;
+  C << 0, -1, 0, 1, 0, 0, 0, 0, 1;
+  return SE3(geometry::SO3::FromMatrix(C), Eigen::Vector3d::Zero());
+}
+
+Result<SE3> RobotFromSensor(const sensors::Sequence& seq, sensors::Sensor sensor) {
+  const auto& calib = seq.Calibration();
+  const SE3 T_vehicle_lidar = ApplanixFromVehicle().Inverse() * calib.T_applanix_lidar;
+  if (sensor == sensors::Sensor::kLidar) return T_vehicle_lidar;
+  if (!calib.has_radar_lidar)
+    return Error{seq.Name() + ": calib/T_radar_lidar.txt is needed for radar odometry"};
+  return T_vehicle_lidar * calib.T_radar_lidar.Inverse();
+}
+
+Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConfig& config,
+                                size_t first, size_t count,
+                                const std::function<void(const OdometryProgress&)>& progress) {
+  const Status valid = ValidateOdometryConfig(config);
+  if (!valid.ok()) return valid.error();
+  const auto stamps = seq.FrameTimes(config.sensor);
+  if (first >= stamps.size())
+    return Error{seq.Name() + ": no " +
+                 std::string(config.sensor == sensors::Sensor::kLidar ? "lidar" : "radar") +
+                 " frames from index " + std::to_string(first)};
+  const size_t end = count == 0 ? stamps.size() : std::min(stamps.size(), first + count);
+
+  auto T_rs = RobotFromSensor(seq, config.sensor);
+  if (!T_rs.ok()) return T_rs.error();
+  OdometryRun run;
+  run.T_rs = *T_rs;
+
+  const double beta = config.ct_icp.doppler ? config.ct_icp.doppler_beta : 0.0;
+  cloud::VoxelHashMap map({config.map.voxel_size_m, config.map.max_points_per_voxel,
+                           config.map.min_point_spacing_m});
+  estimation::CtIcp icp(config.ct_icp);
+  FeatureSource features(seq, config);
+
+  TrajectoryState previous;
+  cloud::PointCloud first_scan;
+  for (size_t i = first; i < end; ++i) {
+    auto t0 = std::chrono::steady_clock::now();
+    auto scan = features.Frame(i);
+    if (!scan.ok()) return scan.error();
+    run.seconds_preprocess += Seconds(t0);
+
+    OdometryFrame frame;
+    frame.stamp_us = stamps[i];
+    frame.num_features = scan->size();
+    const double t_s = scan->StampSeconds();
+
+    if (i == first) {
+      // The first scan defines the odometry frame; its motion is unknown until the
+      // second frame, which re-inserts it undistorted (below).
+      previous.t_s = t_s;
+      first_scan = std::move(*scan);
+      AddToMap(RigidlyTransformed(first_scan, run.T_rs), &map);
+      frame.T_r0 = SE3();
+      run.frames.push_back(frame);
+      if (progress) progress({i - first + 1, end - first});
+      continue;
+    }
+
+    t0 = std::chrono::steady_clock::now();
+    const double dt = t_s - previous.t_s;
+    TrajectoryState guess;
+    guess.t_s = t_s;
+    guess.T_rk = SE3::Exp(dt * previous.w) * previous.T_rk;
+    guess.w = previous.w;
+    estimation::CtIcpProblem problem{&*scan, run.T_rs, previous, guess, &map};
+    auto result = icp.Run(problem);
+    // Bootstrapping: the first state's velocity was a guess of zero. Give it the solved
+    // velocity, rebuild the map from the first scan undistorted with it, and solve again.
+    if (i == first + 1 && result.ok()) {
+      previous.w = result->state.w;
+      map.Clear();
+      AddToMap(estimation::UndistortToReference(
+                   first_scan, run.T_rs,
+                   estimation::WnoaInterpolator(previous, result->state), beta),
+               &map);
+      problem.previous = previous;
+      problem.initial = result->state;
+      result = icp.Run(problem);
+    }
+    run.seconds_icp += Seconds(t0);
+
+    TrajectoryState current = guess;
+    if (result.ok()) {
+      current = result->state;
+      frame.covariance = result->pose_covariance;
+      frame.iterations = result->iterations;
+      frame.matched_fraction = result->matched_fraction;
+      frame.registered = true;
+    } else {
+      ++run.num_failed;  // keep going on the motion prior
+    }
+    frame.T_r0 = current.T_rk;
+    frame.twist = estimation::RobotTwistFromVarpi(current.w);
+    run.frames.push_back(frame);
+
+    t0 = std::chrono::steady_clock::now();
+    AddToMap(estimation::UndistortToReference(
+                 *scan, run.T_rs, estimation::WnoaInterpolator(previous, current), beta),
+             &map);
+    map.RemoveFarPoints(current.T_rk.Inverse().Translation(), config.map.max_distance_m);
+    run.seconds_map += Seconds(t0);
+    previous = current;
+    if (progress) progress({i - first + 1, end - first});
+  }
+  return run;
+}
+
+std::vector<eval::StampedPose> ToDevkitPoses(const OdometryRun& run, sensors::Sensor sensor) {
+  // Lidar (SE3): T_applanix_0 = T_applanix_vehicle T_r0. Radar (SE2): T_radar_0 = T_sr T_r0.
+  const SE3 T_v_r =
+      sensor == sensors::Sensor::kLidar ? ApplanixFromVehicle() : run.T_rs.Inverse();
+  std::vector<eval::StampedPose> out;
+  out.reserve(run.frames.size());
+  for (const auto& f : run.frames) out.push_back({f.stamp_us, T_v_r * f.T_r0});
+  return out;
+}
+
+}  // namespace whiteout::runner
