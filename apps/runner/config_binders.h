@@ -86,4 +86,10 @@ void BindFields(V& v, OdometryMapConfig& c) {
   v("max_distance_m", c.max_distance_m);
 }
 
+// Switches of the odometry run itself.
+template <class V>
+void BindFields(V& v, OdometryConfig& c) {
+  v("motion_compensation", c.motion_compensation);
+}
+
 }  // namespace whiteout::runner

@@ -74,6 +74,7 @@ Result<OdometryConfig> LoadOdometryConfig(sensors::Sensor sensor,
     doc->Read("radar_detect", c.radar, Binder);
     doc->Read("ct_icp", c.ct_icp, Binder);
     doc->Read("map", c.map, Binder);
+    doc->Read("odometry", c, Binder);
     const Status s = doc->Finish();
     if (!s.ok()) return s.error();
   }
@@ -91,6 +92,7 @@ std::string OdometryConfigYaml(const OdometryConfig& c) {
     eff.Add("radar_detect", c.radar, Binder);
   eff.Add("ct_icp", c.ct_icp, Binder);
   eff.Add("map", c.map, Binder);
+  eff.Add("odometry", c, Binder);
   return eff.ToYaml();
 }
 

@@ -26,6 +26,9 @@ struct OdometryConfig {
   radar::RadarDetectConfig radar;
   estimation::CtIcpConfig ct_icp = estimation::CtIcpConfig::Lidar();
   OdometryMapConfig map;
+  // Ablation switch: false treats every point as taken at its scan's stamp (no
+  // undistortion: rigid ICP with the motion prior), as a pipeline without CT-ICP would.
+  bool motion_compensation = true;
 
   static OdometryConfig Lidar();
   static OdometryConfig Radar();
@@ -42,7 +45,7 @@ Status ValidateOdometryConfig(const OdometryConfig& config);
 namespace whiteout::runner {
 
 // The sensor's defaults, overridden by the YAML file's sections `lidar_preprocess`,
-// `radar_detect`, `ct_icp` and `map` when a path is given.
+// `radar_detect`, `ct_icp`, `map` and `odometry` when a path is given.
 Result<OdometryConfig> LoadOdometryConfig(sensors::Sensor sensor,
                                           const std::optional<std::filesystem::path>& yaml);
 // The effective configuration as YAML (same sections), as written next to results.

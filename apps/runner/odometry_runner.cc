@@ -116,6 +116,8 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
     auto scan = features.Frame(i);
     if (!scan.ok()) return scan.error();
     run.seconds_preprocess += Seconds(t0);
+    if (!config.motion_compensation)
+      for (auto& p : scan->points) p.dt_s = 0.0;
 
     OdometryFrame frame;
     frame.stamp_us = stamps[i];
