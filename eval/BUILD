@@ -69,3 +69,77 @@ cc_test(
     srcs = ["odometry_metric_test.cc"],
     deps = [":odometry_metric", "//third_party:doctest_main"],
 )
+
+# Ground truth T_vi from a Boreas folder (lidar cropped to camera span, or radar in SE(2)).
+cc_library(
+    name = "odometry_ground_truth",
+    srcs = ["odometry_ground_truth.cc"],
+    hdrs = ["odometry_ground_truth.h"],
+    deps = [
+        ":odometry_metric",
+        ":stamped_pose",
+        "//core/base:result",
+        "//core/geometry",
+        "//eval/internal:text_fields",
+        "//eval/internal:transform_file",
+        "//sensors/boreas:pose_csv",
+        "//sensors/boreas:types",
+    ],
+)
+
+cc_test(
+    name = "odometry_ground_truth_test",
+    size = "small",
+    srcs = ["odometry_ground_truth_test.cc"],
+    deps = [
+        ":odometry_ground_truth",
+        "//sensors/boreas:pose_csv",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
+
+# Prediction folder against a root of Boreas folders; per-sequence and mean drift.
+cc_library(
+    name = "odometry_benchmark",
+    srcs = ["odometry_benchmark.cc"],
+    hdrs = ["odometry_benchmark.h"],
+    deps = [
+        ":odometry_file",
+        ":odometry_ground_truth",
+        ":odometry_metric",
+        ":stamped_pose",
+        ":trajectory_interpolation",
+        "//core/base:result",
+    ],
+)
+
+cc_test(
+    name = "odometry_benchmark_test",
+    size = "small",
+    srcs = ["odometry_benchmark_test.cc"],
+    deps = [
+        ":odometry_benchmark",
+        ":odometry_file",
+        ":odometry_ground_truth",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_library(
+    name = "odometry_report",
+    srcs = ["odometry_report.cc"],
+    hdrs = ["odometry_report.h"],
+    deps = [
+        ":odometry_benchmark",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "odometry_report_test",
+    size = "small",
+    srcs = ["odometry_report_test.cc"],
+    deps = [":odometry_report", "//third_party:doctest_main"],
+)
