@@ -1,0 +1,33 @@
+// Planarity from the covariance of a neighbourhood: score s = 1 - lmin / lmax and the
+// normal = eigenvector of lmin (the paper's definition).
+#pragma once
+
+#include <Eigen/Core>
+
+namespace whiteout::lidar::internal {
+
+struct PlaneFit {
+  float score = 0.0f;   // 1 - lmin / lmax; 0 when degenerate
+  float spread = 0.0f;  // lmid / lmax: near 0 for a single scan line, whose normal is arbitrary
+  Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+};
+
+// Running sums of offsets d = p - q from a query point q (keeps the sums small, so the
+// covariance does not lose precision to cancellation).
+struct NeighbourMoments {
+  int count = 0;
+  double sx = 0, sy = 0, sz = 0;
+  double sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+
+  void Add(float dx, float dy, float dz) {
+    ++count;
+    sx += dx; sy += dy; sz += dz;
+    sxx += double(dx) * dx; sxy += double(dx) * dy; sxz += double(dx) * dz;
+    syy += double(dy) * dy; syz += double(dy) * dz; szz += double(dz) * dz;
+  }
+};
+
+// Closed-form 3x3 eigen decomposition of the neighbourhood covariance.
+PlaneFit FitPlane(const NeighbourMoments& m);
+
+}  // namespace whiteout::lidar::internal

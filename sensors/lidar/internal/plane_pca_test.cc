@@ -1,0 +1,65 @@
+#include "sensors/lidar/internal/plane_pca.h"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+#include <random>
+
+namespace whiteout::lidar::internal {
+namespace {
+
+TEST_CASE("an exact plane scores 1 with its normal; a cube scores near 0") {
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  const Eigen::Vector3f n = Eigen::Vector3f(1, 2, 3).normalized();
+  const Eigen::Vector3f a = n.unitOrthogonal(), b = n.cross(a);
+  NeighbourMoments plane, cube;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3f p = u(rng) * a + u(rng) * b + Eigen::Vector3f(0.2f, -0.1f, 0.05f);
+    plane.Add(p.x(), p.y(), p.z());
+    cube.Add(u(rng), u(rng), u(rng));
+  }
+  const PlaneFit fp = FitPlane(plane);
+  CHECK(fp.score > 0.9999f);
+  CHECK(std::abs(fp.normal.dot(n)) > 0.9999f);
+  CHECK(fp.spread > 0.9f);
+  const PlaneFit fc = FitPlane(cube);
+  CHECK(fc.score < 0.2f);
+}
+
+TEST_CASE("a single scan line scores high but has almost no spread") {
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  NeighbourMoments line;
+  for (int i = 0; i < 500; ++i) line.Add(u(rng), noise(rng), noise(rng));
+  const PlaneFit f = FitPlane(line);
+  CHECK(f.score > 0.99f);  // the paper's score alone cannot tell a line from a plane
+  CHECK(f.spread < 0.01f);
+}
+
+TEST_CASE("a noisy plane's score follows lmin / lmax") {
+  // Uniform in a 1 m square (variance 1/12) with Gaussian noise sigma along the normal:
+  // s = 1 - sigma^2 / (1/12).
+  std::mt19937 rng(2);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  std::normal_distribution<float> noise(0.0f, 0.05f);
+  NeighbourMoments m;
+  for (int i = 0; i < 20000; ++i) m.Add(u(rng), u(rng), noise(rng));
+  const PlaneFit f = FitPlane(m);
+  CHECK(f.score == doctest::Approx(1.0 - 0.0025 * 12.0).epsilon(0.01));
+  CHECK(std::abs(f.normal.z()) > 0.999f);
+}
+
+TEST_CASE("too few or coincident points are degenerate (score 0)") {
+  NeighbourMoments two;
+  two.Add(0, 0, 0);
+  two.Add(1, 0, 0);
+  CHECK(FitPlane(two).score == 0.0f);
+  NeighbourMoments same;
+  for (int i = 0; i < 5; ++i) same.Add(0, 0, 0);
+  CHECK(FitPlane(same).score == 0.0f);
+}
+
+}  // namespace
+}  // namespace whiteout::lidar::internal

@@ -1,0 +1,100 @@
+// Open-addressing hash from a voxel's integer coordinates to a dense id. Faster than
+// std::unordered_map for the few hundred thousand inserts a sweep needs, and reusable
+// across sweeps without reallocating.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+namespace whiteout::lidar::internal {
+
+// Coordinates are packed 21 bits each (+-2^20 cells: +-300 km at 0.3 m), enough for any
+// range-cropped scan.
+inline uint64_t PackVoxel(int32_t ix, int32_t iy, int32_t iz) {
+  constexpr int32_t kBias = 1 << 20;
+  constexpr uint64_t kMask = (uint64_t{1} << 21) - 1;
+  return (uint64_t(uint32_t(ix + kBias)) & kMask) | ((uint64_t(uint32_t(iy + kBias)) & kMask) << 21) |
+         ((uint64_t(uint32_t(iz + kBias)) & kMask) << 42);
+}
+
+inline int32_t VoxelCoord(float v, float inv_size) { return static_cast<int32_t>(std::floor(v * inv_size)); }
+
+class VoxelHashIndex {
+ public:
+  static constexpr int32_t kMissing = -1;
+
+  // Empties the table and sizes it for about `expected` keys (load factor <= 0.5).
+  void Reset(size_t expected) {
+    size_t cap = 16;
+    while (cap < 2 * expected) cap <<= 1;
+    if (keys_.size() != cap) {
+      keys_.assign(cap, kEmptyKey);
+      values_.assign(cap, kMissing);
+    } else {
+      std::fill(keys_.begin(), keys_.end(), kEmptyKey);
+    }
+    mask_ = cap - 1;
+    size_ = 0;
+  }
+
+  // The id stored for `key`; if absent, stores `id_if_new` and returns it.
+  int32_t FindOrInsert(uint64_t key, int32_t id_if_new) {
+    if (2 * (size_ + 1) > keys_.size()) Grow();
+    size_t slot = Hash(key) & mask_;
+    while (true) {
+      if (keys_[slot] == key) return values_[slot];
+      if (keys_[slot] == kEmptyKey) {
+        keys_[slot] = key;
+        values_[slot] = id_if_new;
+        ++size_;
+        return id_if_new;
+      }
+      slot = (slot + 1) & mask_;
+    }
+  }
+
+  int32_t Find(uint64_t key) const {
+    if (keys_.empty()) return kMissing;
+    size_t slot = Hash(key) & mask_;
+    while (true) {
+      if (keys_[slot] == key) return values_[slot];
+      if (keys_[slot] == kEmptyKey) return kMissing;
+      slot = (slot + 1) & mask_;
+    }
+  }
+
+  size_t size() const { return size_; }
+
+ private:
+  // Doubles the table when it would pass half full, so an underestimate stays correct.
+  void Grow() {
+    std::vector<uint64_t> old_keys(std::max<size_t>(32, 2 * keys_.size()), kEmptyKey);
+    std::vector<int32_t> old_values(old_keys.size(), kMissing);
+    old_keys.swap(keys_);
+    old_values.swap(values_);
+    mask_ = keys_.size() - 1;
+    for (size_t i = 0; i < old_keys.size(); ++i) {
+      if (old_keys[i] == kEmptyKey) continue;
+      size_t slot = Hash(old_keys[i]) & mask_;
+      while (keys_[slot] != kEmptyKey) slot = (slot + 1) & mask_;
+      keys_[slot] = old_keys[i];
+      values_[slot] = old_values[i];
+    }
+  }
+
+  static constexpr uint64_t kEmptyKey = ~uint64_t{0};  // never produced by PackVoxel (bit 63 clear)
+  static uint64_t Hash(uint64_t k) {
+    k ^= k >> 33;
+    k *= 0xff51afd7ed558ccdULL;
+    k ^= k >> 33;
+    return k;
+  }
+  std::vector<uint64_t> keys_;
+  std::vector<int32_t> values_;
+  uint64_t mask_ = 0;
+  size_t size_ = 0;
+};
+
+}  // namespace whiteout::lidar::internal
