@@ -32,7 +32,8 @@ class Sequence {
   virtual Result<boreas::RadarScan> Radar(size_t index) const = 0;
 
   // Ground truth at that sensor's frame times (T_enu_sensor), in the same order as
-  // FrameTimes(sensor); empty when the sequence has none.
+  // FrameTimes(sensor); empty when the sequence has none. A sequence with poses but no
+  // frames of that sensor (a ground-truth-only Boreas folder) returns all its poses.
   virtual std::span<const boreas::PoseRecord> GroundTruth(Sensor sensor) const = 0;
 };
 
