@@ -27,6 +27,7 @@ cc_binary(
     name = "whiteout",
     srcs = [
         "commands.cc",
+        "eval_command.cc",
         "main.cc",
         "odometry_command.cc",
     ],
@@ -35,7 +36,9 @@ cc_binary(
         ":command",
         "//apps/runner:odometry_runner",
         "//core/base:atomic_file",
+        "//eval:odometry_benchmark",
         "//eval:odometry_file",
+        "//eval:odometry_report",
         "//sensors/sequence:boreas_folder",
         "@fmt",
     ],

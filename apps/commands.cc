@@ -6,6 +6,7 @@
 namespace whiteout::apps {
 
 int RunOdometryCommand(int argc, char** argv);
+int RunEvalCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
@@ -18,7 +19,7 @@ std::span<const Command> AllCommands() {
        "the topometric map and pipeline (core/map, core/pipeline)"},
       {"repeat", "localize a sequence against a taught map", nullptr,
        "localization ICP and the pipeline (core/pipeline)"},
-      {"eval", "Boreas odometry and localization metrics", nullptr, "the metrics (eval/)"},
+      {"eval", "Boreas odometry and localization metrics", RunEvalCommand},
   };
   return kCommands;
 }
