@@ -45,3 +45,15 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_binary(
+    name = "radar_bench",
+    srcs = ["radar_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        ":radar",
+        ":world_scene",
+        "//sim/route",
+        "//sim/world",
+    ],
+)

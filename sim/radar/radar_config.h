@@ -17,7 +17,7 @@ struct RadarConfig {
 
   // Antenna: Gaussian horizontal pattern; a wide vertical fan sampled by rays.
   double beamwidth_azimuth_deg = 1.8;  // one-way -3 dB width
-  double fan_min_elevation_deg = -8.0;
+  double fan_min_elevation_deg = -12.0;
   double fan_max_elevation_deg = 8.0;
   double fan_fwhm_deg = 14.0;          // elevation gain falls off across the fan
   int rays_azimuth = 3;                // rays across the beam (jittered per azimuth)
@@ -25,13 +25,13 @@ struct RadarConfig {
   int max_hits_per_ray = 4;            // surfaces summed along each ray
 
   // Signal chain. Powers are relative to the receiver noise floor.
-  double snr_at_10m_db = 42.0;      // reflectivity-1 surface filling the beam at 10 m, normal
+  double snr_at_10m_db = 46.0;      // reflectivity-1 surface filling the beam at 10 m, normal
   double range_exponent = 2.0;      // net fall-off after the receiver's range gain
   double incidence_exponent = 1.0;  // cos(incidence)^k
   double range_sigma_m = 0.08;      // main lobe of the range response (range spread)
-  double range_sidelobe_db = -28.0; // range (FFT window) sidelobes, exponential skirt
+  double range_sidelobe_db = -24.0; // range (FFT window) sidelobes, exponential skirt
   double range_sidelobe_extent_m = 1.2;
-  double azimuth_sidelobe_db = -32.0;   // antenna sidelobes: strong returns leak sideways
+  double azimuth_sidelobe_db = -28.0;   // antenna sidelobes: strong returns leak sideways
   int azimuth_sidelobe_halfwidth = 12;  // azimuths either side
   double ghost_db = -20.0;          // double-bounce (radar-target-vehicle-target) at 2R
   double ghost_min_snr_db = 25.0;   // only returns this strong make a visible ghost
@@ -42,9 +42,10 @@ struct RadarConfig {
   double azimuth_gain_jitter_db = 0.4;
 
   // 8-bit output: counts = noise_counts + 10 log10(P / noise) / db_per_count, clamped
-  // to [0, 255] (saturation).
-  double noise_counts = 26.0;
-  double db_per_count = 0.42;
+  // to [0, 255] (saturation). noise_counts, db_per_count, noise_looks, the SNR and the
+  // sidelobe levels were fitted to the real RADIATE Navtech scans (radar_realism_test).
+  double noise_counts = 23.5;
+  double db_per_count = 0.33;
 
   // Doppler distortion: range += beta * (radial velocity of the sensor toward the target).
   double doppler_beta_s = 0.049;

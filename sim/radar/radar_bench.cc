@@ -1,0 +1,58 @@
+// Radar sweeps per second over a procedural World along a synthetic street, full Boreas
+// resolution (400 x 3360), on all cores. `whiteout bench` runs it.
+#include <chrono>
+#include <cstdio>
+#include <memory>
+
+#include "sim/radar/radar_simulator.h"
+#include "sim/radar/world_radar_scene.h"
+#include "sim/route/route.h"
+#include "sim/world/world.h"
+
+using namespace whiteout;
+using namespace whiteout::sim;
+
+int main() {
+  SyntheticRouteConfig rc;
+  rc.waypoints_en = {{0, 0}, {80, 0}, {160, 20}, {240, 20}};
+  rc.cruise_speed_mps = 10;
+  // Boreas extrinsics (from boreas-calib), inlined: the bench runs outside runfiles.
+  rc.calibration.T_applanix_lidar =
+      geometry::SE3(geometry::SO3::RotZ(M_PI / 2), Eigen::Vector3d(0, 0, 0.45));
+  rc.calibration.T_radar_lidar = geometry::SE3(
+      geometry::SO3::FromMatrix((Eigen::Matrix3d() << 0.99922785, 0.03928988, 0, 0.03928988,
+                                 -0.99922785, 0, 0, 0, -1).finished()),
+      Eigen::Vector3d(0, 0, 0.21));
+  rc.calibration.has_radar_lidar = true;
+  auto route = MakeSyntheticRoute(rc);
+  if (!route) { std::fprintf(stderr, "%s\n", route.error().message.c_str()); return 1; }
+  WorldConfig wc;
+  wc.centerline_enu = route->centerline_enu;
+  wc.origin_enu = route->centerline_enu.front();
+  const auto tb = std::chrono::steady_clock::now();
+  auto world = World::Build(wc);
+  if (!world) { std::fprintf(stderr, "%s\n", world.error().message.c_str()); return 1; }
+  const double build_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - tb).count();
+  WorldRadarScene scene(**world);
+  auto sim = RadarSimulator::Create(RadarConfig::BoreasCir304());
+  const geometry::SE3 T_lidar_radar = route->T_lidar_radar();
+  const geometry::SE3 T_local_enu(geometry::SO3(), -wc.origin_enu);
+  RadarMotionFn motion = [&](int64_t t) {
+    const SensorState s = route->trajectory.StateAt(t, T_lidar_radar);
+    return RadarMotion{T_local_enu * s.T_enu_sensor, s.velocity_enu};
+  };
+  const int n = std::min<int>(24, route->radar_times_us.size());
+  sim->Simulate(scene, motion, route->radar_times_us[0], 1);  // warm-up
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t checksum = 0;
+  for (int i = 0; i < n; ++i) {
+    const auto scan = sim->Simulate(scene, motion, route->radar_times_us[i], 1);
+    checksum += scan.power[scan.power.size() / 2 + i];
+  }
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("radar_bench: %d sweeps of 400 x 3360 (%d rays/azimuth) in %.2f s: %.2f sweeps/s "
+              "(world: %zu triangles, built in %.2f s; checksum %zu)\n",
+              n, sim->config().rays_azimuth * sim->config().rays_elevation, s, n / s,
+              (*world)->num_triangles(), build_s, checksum);
+  return 0;
+}
