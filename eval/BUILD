@@ -81,7 +81,7 @@ cc_library(
         "//core/base:result",
         "//core/geometry",
         "//eval/internal:text_fields",
-        "//eval/internal:transform_file",
+        "//sensors/boreas:calib_file",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:types",
     ],

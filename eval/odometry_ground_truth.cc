@@ -7,7 +7,7 @@
 
 #include "core/geometry/boreas_convention.h"
 #include "eval/internal/text_fields.h"
-#include "eval/internal/transform_file.h"
+#include "sensors/boreas/calib_file.h"
 #include "sensors/boreas/pose_csv.h"
 
 namespace whiteout::eval {
@@ -98,7 +98,7 @@ Result<OdometryGroundTruth> LoadOdometryGroundTruth(const fs::path& sequence_dir
   auto lidar = boreas::ReadPoseCsv(sequence_dir / "applanix" / "lidar_poses.csv");
   if (!lidar.ok()) return lidar.error();
   auto T_applanix_lidar =
-      internal::ReadTransformFile(sequence_dir / "calib" / "T_applanix_lidar.txt");
+      boreas::ReadTransform(sequence_dir / "calib" / "T_applanix_lidar.txt");
   if (!T_applanix_lidar.ok()) return T_applanix_lidar.error();
   auto span = ReadCameraSpan(sequence_dir);
   if (!span.ok()) return span.error();

@@ -104,14 +104,13 @@ TEST_CASE("a missing folder or file is an error naming it") {
                 dir / "applanix" / "lidar_poses.csv", fs::copy_options::overwrite_existing);
   const auto no_calib = LoadOdometryGroundTruth(dir, OdometryDim::kSE3);
   REQUIRE_FALSE(no_calib.ok());
-  CHECK(no_calib.error().message.find("T_applanix_lidar.txt: cannot open") != std::string::npos);
+  CHECK(no_calib.error().message.find("T_applanix_lidar.txt: file does not exist") != std::string::npos);
 
   fs::create_directories(dir / "calib");
   std::ofstream(dir / "calib" / "T_applanix_lidar.txt") << "1 0 0 0\n0 1 0 0\n0 0 1 0\n";
   const auto short_calib = LoadOdometryGroundTruth(dir, OdometryDim::kSE3);
   REQUIRE_FALSE(short_calib.ok());
-  CHECK(short_calib.error().message.find("expected 16 numbers (a 4x4 matrix), got 12") !=
-        std::string::npos);
+  CHECK(short_calib.error().message.find("T_applanix_lidar.txt: found 12") != std::string::npos);
 
   // No camera stamps at all: the lidar poses are used whole.
   std::ofstream(dir / "calib" / "T_applanix_lidar.txt") << "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n";

@@ -13,17 +13,3 @@ cc_test(
     srcs = ["text_fields_test.cc"],
     deps = [":text_fields", "//third_party:doctest_main"],
 )
-
-# calib/T_*.txt until sensors/boreas offers a calibration reader.
-cc_library(
-    name = "transform_file",
-    srcs = ["transform_file.cc"],
-    hdrs = ["transform_file.h"],
-    deps = [
-        ":text_fields",
-        "//core/base:result",
-        "//core/geometry",
-        "@eigen",
-        "@fmt",
-    ],
-)
