@@ -1,4 +1,4 @@
-load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+load("@rules_cc//cc:defs.bzl", "cc_binary", "cc_library", "cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
@@ -120,5 +120,16 @@ cc_test(
         ":calib_file",
         "//tests/support:shared_data",
         "//third_party:doctest_main",
+    ],
+)
+
+cc_binary(
+    name = "boreas_io_bench",
+    srcs = ["boreas_io_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        ":lidar_bin",
+        ":pose_csv",
+        ":radar_png",
     ],
 )
