@@ -78,3 +78,74 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_library(
+    name = "icp_common",
+    hdrs = ["icp_common.h"],
+    deps = [":robust_loss"],
+)
+
+cc_library(
+    name = "ct_icp",
+    srcs = ["ct_icp.cc"],
+    hdrs = ["ct_icp.h"],
+    deps = [
+        ":doppler",
+        ":icp_common",
+        ":normal_equations",
+        ":wnoa_trajectory",
+        "//core/base:result",
+        "//core/cloud:point_cloud",
+        "//core/cloud:voxel_hash_map",
+        "@tbb",
+    ],
+)
+
+cc_library(
+    name = "icp",
+    srcs = ["icp.cc"],
+    hdrs = ["icp.h"],
+    deps = [
+        ":icp_common",
+        ":normal_equations",
+        "//core/base:result",
+        "//core/cloud:voxel_hash_map",
+        "//core/geometry",
+        "@tbb",
+    ],
+)
+
+cc_library(
+    name = "synthetic_scene",
+    testonly = True,
+    srcs = ["internal/synthetic_scene.cc"],
+    hdrs = ["internal/synthetic_scene.h"],
+    visibility = ["//visibility:private"],
+    deps = [
+        ":doppler",
+        ":wnoa_trajectory",
+        "//core/cloud:point_cloud",
+        "//core/cloud:voxel_hash_map",
+    ],
+)
+
+cc_test(
+    name = "ct_icp_test",
+    srcs = ["ct_icp_test.cc"],
+    deps = [
+        ":ct_icp",
+        ":icp",
+        ":synthetic_scene",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_test(
+    name = "icp_test",
+    srcs = ["icp_test.cc"],
+    deps = [
+        ":icp",
+        ":synthetic_scene",
+        "//third_party:doctest_main",
+    ],
+)

@@ -1,0 +1,225 @@
+#include "core/estimation/ct_icp.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <string>
+
+#include "core/estimation/doppler.h"
+#include "core/estimation/normal_equations.h"
+
+namespace whiteout::estimation {
+namespace {
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr size_t kGrain = 512;
+
+struct Accumulator {
+  NormalEquations<12> ne;
+  size_t matched = 0;
+  Accumulator& operator+=(const Accumulator& o) {
+    ne += o.ne;
+    matched += o.matched;
+    return *this;
+  }
+};
+
+std::array<bool, 12> FreeDims(bool planar) {
+  std::array<bool, 12> free{};
+  for (int i = 0; i < 6; ++i) {
+    free[i] = !planar || kPlanarPoseDims[i];
+    free[6 + i] = free[i];
+  }
+  return free;
+}
+
+cloud::PointCloud Undistort(const cloud::PointCloud& scan, const SE3& T_rs,
+                            const WnoaInterpolator& trajectory, double beta, const SE3* T_out) {
+  cloud::PointCloud out;
+  out.stamp_us = scan.stamp_us;
+  out.points.resize(scan.points.size());
+  const Matrix6d Ad_sr = T_rs.Inverse().Adjoint();
+  const Eigen::Matrix3d C_rs = T_rs.Rotation().Matrix();
+  const double t0 = scan.StampSeconds();
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, scan.points.size(), kGrain),
+                    [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t j = range.begin(); j != range.end(); ++j) {
+      const cloud::CloudPoint& in = scan.points[j];
+      const double t = t0 + in.dt_s;
+      Eigen::Vector3d q = in.position.cast<double>();
+      if (beta != 0.0) q += ComputeDopplerCorrection(q, Ad_sr, trajectory.Velocity(t), beta).dq_s;
+      SE3 T_xr = trajectory.Pose(t).Inverse();
+      if (T_out) T_xr = (*T_out) * T_xr;
+      cloud::CloudPoint& p = out.points[j];
+      p = in;
+      p.position = (T_xr * (T_rs * q)).cast<float>();
+      p.normal = (T_xr.Rotation().Matrix() * (C_rs * in.normal.cast<double>())).cast<float>();
+    }
+  });
+  return out;
+}
+
+}  // namespace
+
+CtIcp::CtIcp(const CtIcpConfig& config) : config_(config) {
+  qc_ = config_.qc_diag.asDiagonal();
+}
+
+Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
+  if (pb.scan == nullptr || pb.scan->empty())
+    return Error{"CT-ICP: the scan has no points"};
+  if (pb.map == nullptr || pb.map->empty()) return Error{"CT-ICP: the map is empty"};
+  const cloud::PointCloud& scan = *pb.scan;
+  const double stamp_s = scan.StampSeconds();
+  if (!(pb.previous.t_s < stamp_s))
+    return Error{"CT-ICP: the previous state (t = " + std::to_string(pb.previous.t_s) +
+                 " s) is not before the scan stamp (t = " + std::to_string(stamp_s) + " s)"};
+
+  // Points grouped by their time: every point of one azimuth (radar) or firing (lidar)
+  // shares one interpolated pose.
+  const size_t n = scan.size();
+  times_s_.resize(n);
+  for (size_t j = 0; j < n; ++j) times_s_[j] = scan.points[j].dt_s;
+  std::sort(times_s_.begin(), times_s_.end());
+  times_s_.erase(std::unique(times_s_.begin(), times_s_.end()), times_s_.end());
+  const size_t num_times = times_s_.size();
+  q_r_.resize(n);
+  time_index_.resize(n);
+  for (size_t j = 0; j < n; ++j) {
+    const cloud::CloudPoint& p = scan.points[j];
+    q_r_[j] = pb.T_rs * p.position.cast<double>();
+    time_index_[j] = static_cast<uint32_t>(
+        std::lower_bound(times_s_.begin(), times_s_.end(), p.dt_s) - times_s_.begin());
+  }
+  for (double& t : times_s_) t += stamp_s;
+  T_kr_.resize(num_times);
+  dT_dx_.resize(num_times);
+  if (config_.doppler) {
+    w_.resize(num_times);
+    dw_dx_.resize(num_times);
+  }
+
+  const bool p2plane = config_.residual == IcpResidual::kPointToPlane;
+  const bool doppler = config_.doppler && config_.doppler_beta != 0.0;
+  const double beta = config_.doppler_beta;
+  const Matrix6d Ad_sr = pb.T_rs.Inverse().Adjoint();
+  const Eigen::Matrix3d C_rs = pb.T_rs.Rotation().Matrix();
+  const std::array<bool, 12> free = FreeDims(config_.planar_motion);
+  const Matrix12d prior_info = WnoaInformation(qc_, stamp_s - pb.previous.t_s);
+
+  TrajectoryState cur = pb.initial;
+  cur.t_s = stamp_s;
+  CtIcpResult result;
+  result.num_points = n;
+  std::deque<std::pair<double, double>> recent;  // (trans m, rot deg) per step
+
+  for (int iter = 0; iter < config_.max_iterations; ++iter) {
+    const AssociationGates& g = iter < config_.first_num_steps ? config_.initial_gates
+                                                               : config_.gates;
+    const WnoaInterpolator interp(pb.previous, cur);
+    tbb::parallel_for(tbb::blocked_range<size_t>(0, num_times, 64),
+                      [&](const tbb::blocked_range<size_t>& range) {
+      for (size_t u = range.begin(); u != range.end(); ++u) {
+        T_kr_[u] = interp.Pose(times_s_[u], nullptr, &dT_dx_[u]).Inverse();
+        if (doppler) w_[u] = interp.Velocity(times_s_[u], nullptr, &dw_dx_[u]);
+      }
+    });
+
+    const float max_pair = static_cast<float>(g.max_pairing_dist_m);
+    const Accumulator acc = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, n, kGrain), Accumulator{},
+        [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
+          for (size_t j = range.begin(); j != range.end(); ++j) {
+            const uint32_t u = time_index_[j];
+            Eigen::Vector3d q = q_r_[j];
+            DopplerCorrection dc;
+            if (doppler) {
+              dc = ComputeDopplerCorrection(scan.points[j].position.cast<double>(), Ad_sr,
+                                            w_[u], beta);
+              q += C_rs * dc.dq_s;
+            }
+            const SE3& T_kr = T_kr_[u];
+            const Eigen::Vector3d p = T_kr * q;
+            const auto nn = pb.map->Nearest(p.cast<float>(), max_pair);
+            if (nn.point == nullptr) continue;
+            const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+            Eigen::Matrix3d W;
+            if (p2plane) {
+              const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+              if (std::abs(nrm.dot(e)) > g.max_planar_dist_m) continue;
+              W = static_cast<double>(nn.point->score) * nrm * nrm.transpose();
+              W.diagonal().array() += config_.info_floor;
+            } else {
+              W = config_.point_to_point_info * Eigen::Matrix3d::Identity();
+            }
+            const double weight = config_.loss.Weight(std::sqrt(e.dot(W * e)));
+            if (weight <= 0.0) continue;
+            // e = p_map - T(t)^-1 q  =>  de/d(pose at t) = C_kr [I, -q^].
+            const Eigen::Matrix3d& C_kr = T_kr.Rotation().Matrix();
+            Eigen::Matrix<double, 3, 6> de_dT;
+            de_dT.leftCols<3>() = C_kr;
+            de_dT.rightCols<3>() = -C_kr * geometry::Hat(q);
+            Eigen::Matrix<double, 3, 12> J = de_dT * dT_dx_[u];
+            if (doppler) J.noalias() -= (C_kr * C_rs * dc.ddq_dw) * dw_dx_[u];
+            a.ne.Add(J, e, W, weight);
+            ++a.matched;
+          }
+          return a;
+        },
+        [](Accumulator a, const Accumulator& b) { return a += b; });
+
+    result.num_matched = acc.matched;
+    if (acc.matched < config_.min_matched_points)
+      return Error{"CT-ICP: only " + std::to_string(acc.matched) + " of " +
+                   std::to_string(n) + " points matched the map (need " +
+                   std::to_string(config_.min_matched_points) + ")"};
+
+    NormalEquations<12> ne = acc.ne;
+    const WnoaPriorError prior = EvaluateWnoaPrior(pb.previous, cur);
+    ne.Add(prior.J2, prior.e, prior_info);
+    const auto dx = ne.Solve(free, &result.covariance, config_.locked_dim_variance);
+    if (!dx) return Error{"CT-ICP: the Gauss-Newton system is singular"};
+
+    cur.T_rk = SE3::Exp(dx->head<6>()) * cur.T_rk;
+    cur.w += dx->tail<6>();
+    result.iterations = iter + 1;
+
+    recent.emplace_back(dx->head<3>().norm(), dx->segment<3>(3).norm() * kRadToDeg);
+    const int window = std::max(1, config_.convergence.averaging_num_steps);
+    if (static_cast<int>(recent.size()) > window) recent.pop_front();
+    if (iter + 1 >= config_.first_num_steps && static_cast<int>(recent.size()) == window) {
+      double dt = 0.0, dr = 0.0;
+      for (const auto& [a, b] : recent) {
+        dt += a;
+        dr += b;
+      }
+      if (dt / window < config_.convergence.trans_m && dr / window < config_.convergence.rot_deg) {
+        result.converged = true;
+        break;
+      }
+    }
+  }
+  result.state = cur;
+  result.pose_covariance = result.covariance.topLeftCorner<6, 6>();
+  result.matched_fraction = static_cast<double>(result.num_matched) / static_cast<double>(n);
+  return result;
+}
+
+cloud::PointCloud UndistortToReference(const cloud::PointCloud& scan, const SE3& T_rs,
+                                       const WnoaInterpolator& trajectory,
+                                       double doppler_beta) {
+  return Undistort(scan, T_rs, trajectory, doppler_beta, nullptr);
+}
+
+cloud::PointCloud UndistortToRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
+                                        const WnoaInterpolator& trajectory,
+                                        double doppler_beta) {
+  const SE3 T_rk = trajectory.Pose(scan.StampSeconds());
+  return Undistort(scan, T_rs, trajectory, doppler_beta, &T_rk);
+}
+
+}  // namespace whiteout::estimation

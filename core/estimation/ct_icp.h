@@ -1,0 +1,106 @@
+// Continuous-time ICP (Burnett et al. 2022, Sec. "Continuous-Time ICP"): the latest scan's
+// state x_i = {T_rk, w} is estimated against a map in frame k with the previous state
+// locked and a WNOA prior between them. Each iteration undistorts every point at its own
+// time, associates it with the map, and takes one Gauss-Newton step.
+//
+// Use:
+//   CtIcp icp(CtIcpConfig::Lidar());
+//   CtIcpProblem pb{&scan, T_rs, previous_state, guess_at_stamp, &map};
+//   Result<CtIcpResult> r = icp.Run(pb);
+//   r->state.T_rk, r->state.w, r->covariance (12x12), r->pose_covariance (6x6)
+#pragma once
+
+#include <vector>
+
+#include "core/base/result.h"
+#include "core/cloud/point_cloud.h"
+#include "core/cloud/voxel_hash_map.h"
+#include "core/estimation/icp_common.h"
+#include "core/estimation/wnoa_trajectory.h"
+
+namespace whiteout::estimation {
+
+struct CtIcpConfig {
+  IcpResidual residual = IcpResidual::kPointToPlane;
+  Vector6d qc_diag = (Vector6d() << 50, 50, 50, 5, 5, 5).finished();
+  int max_iterations = 50;
+  int first_num_steps = 2;  // iterations that use initial_gates
+  AssociationGates initial_gates{3.0, 1.0};
+  AssociationGates gates{1.0, 0.3};
+  double info_floor = 1e-5;          // point-to-plane: s n n^T + info_floor I
+  double point_to_point_info = 1.0;  // point-to-point: this * I
+  RobustLoss loss = RobustLoss::L2();
+  bool planar_motion = false;  // only x, y, yaw free in pose and velocity
+  bool doppler = false;        // radar Doppler correction inside the error term
+  double doppler_beta = 0.049;
+  Convergence convergence;
+  size_t min_matched_points = 20;
+  double locked_dim_variance = 1e-6;  // covariance diagonal of dims planar motion locks
+
+  static CtIcpConfig Lidar() { return CtIcpConfig{}; }
+  static CtIcpConfig Radar() {
+    CtIcpConfig c;
+    c.residual = IcpResidual::kPointToPoint;
+    c.qc_diag << 1.0, 1e-4, 1e-4, 1e-4, 1e-4, 0.01;
+    c.initial_gates = {5.0, 5.0};
+    c.gates = {5.0, 5.0};
+    c.first_num_steps = 0;
+    c.loss = RobustLoss::Cauchy(0.5);
+    c.planar_motion = true;
+    c.doppler = true;
+    return c;
+  }
+};
+
+struct CtIcpProblem {
+  const cloud::PointCloud* scan = nullptr;  // sensor-frame points; time = stamp + dt_s
+  SE3 T_rs;                                 // sensor -> robot extrinsic
+  TrajectoryState previous;                 // locked; previous.t_s < scan stamp
+  TrajectoryState initial;                  // guess at the scan stamp (t_s is overwritten)
+  const cloud::VoxelHashMap* map = nullptr;  // in frame k
+};
+
+struct CtIcpResult {
+  TrajectoryState state;                 // at the scan stamp
+  Matrix12d covariance;                  // inverse Gauss-Newton Hessian of [pose; w]
+  Matrix6d pose_covariance;              // its pose block
+  int iterations = 0;
+  bool converged = false;
+  size_t num_points = 0;
+  size_t num_matched = 0;                // in the last iteration
+  double matched_fraction = 0.0;
+};
+
+class CtIcp {
+ public:
+  explicit CtIcp(const CtIcpConfig& config);
+  const CtIcpConfig& config() const { return config_; }
+  // Buffers are reused across calls, so one CtIcp per thread.
+  Result<CtIcpResult> Run(const CtIcpProblem& problem);
+
+ private:
+  CtIcpConfig config_;
+  Matrix6d qc_;
+  // Per point: robot-frame position (no Doppler) and index of its time.
+  std::vector<Eigen::Vector3d> q_r_;
+  std::vector<uint32_t> time_index_;
+  // Per unique time: interpolated pose inverse and its Jacobian w.r.t. the latest state.
+  std::vector<double> times_s_;
+  std::vector<SE3> T_kr_;
+  std::vector<Matrix6x12d> dT_dx_;
+  std::vector<Vector6d> w_;
+  std::vector<Matrix6x12d> dw_dx_;
+};
+
+// Motion compensation with a solved trajectory: each point at its own time mapped into the
+// reference frame k, p_k = T(t_j)^-1 T_rs (q_j + dq_j) (dq_j only when doppler_beta != 0);
+// normals are rotated likewise, dt_s is kept.
+cloud::PointCloud UndistortToReference(const cloud::PointCloud& scan, const SE3& T_rs,
+                                       const WnoaInterpolator& trajectory,
+                                       double doppler_beta = 0.0);
+// The same scan expressed in the robot frame at the scan stamp, T_rk(stamp) * p_k.
+cloud::PointCloud UndistortToRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
+                                        const WnoaInterpolator& trajectory,
+                                        double doppler_beta = 0.0);
+
+}  // namespace whiteout::estimation

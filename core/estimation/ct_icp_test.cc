@@ -1,0 +1,186 @@
+#include "core/estimation/ct_icp.h"
+
+#include <doctest/doctest.h>
+
+#include <cstdio>
+#include <vector>
+
+#include "core/estimation/icp.h"
+#include "core/estimation/internal/synthetic_scene.h"
+
+namespace whiteout::estimation {
+namespace {
+
+using internal::SyntheticScene;
+
+Vector6d Twist(double vx, double vy, double vz, double wx, double wy, double wz) {
+  return (Vector6d() << vx, vy, vz, wx, wy, wz).finished();
+}
+
+SE3 PoseInYard(double x, double y, double yaw) {
+  // T_rk: the robot at (x, y) with heading yaw in the yard frame k.
+  return SE3(geometry::SO3::RotZ(yaw), Eigen::Vector3d(x, y, 0.0)).Inverse();
+}
+
+double TransError(const SE3& a, const SE3& b) { return (a * b.Inverse()).Log().head<3>().norm(); }
+
+struct LidarCase {
+  TrajectoryState prev, truth;
+  SE3 T_rs{geometry::SO3(), Eigen::Vector3d(0.2, 0.0, 1.8)};
+  cloud::PointCloud scan;
+  cloud::VoxelHashMap map{cloud::VoxelHashMapConfig{1.0, 20, 0.0}};
+};
+
+LidarCase MakeLidarCase() {
+  LidarCase c;
+  const int64_t stamp_us = 1'600'000'000'100'000;
+  c.prev.t_s = 1'600'000'000.0;
+  c.prev.T_rk = PoseInYard(-6.0, -2.0, 0.3);
+  c.prev.w = VarpiFromRobotTwist(Twist(14.8, 0.2, 0.1, 0.02, -0.02, 0.48));
+  c.truth.t_s = 1'600'000'000.1;
+  c.truth.w = VarpiFromRobotTwist(Twist(15.0, 0.3, 0.1, 0.02, -0.03, 0.5));
+  c.truth.T_rk = SE3::Exp(0.05 * (c.prev.w + c.truth.w)) * c.prev.T_rk;
+  const SyntheticScene yard = SyntheticScene::Yard();
+  c.scan = internal::SimulateLidar(yard, WnoaInterpolator(c.prev, c.truth), c.T_rs, stamp_us, {});
+  for (const auto& p : yard.Sample(0.25)) c.map.Add(p);
+  return c;
+}
+
+TEST_CASE("CT-ICP recovers pose and velocity of a distorted lidar sweep; rigid ICP is biased") {
+  LidarCase c = MakeLidarCase();
+  REQUIRE(c.scan.size() > 10000);
+  // A poor guess: constant-velocity prediction, then 0.3 m / 1.2 deg and 2 m/s off.
+  TrajectoryState guess = c.prev;
+  guess.T_rk = SE3::Exp(Twist(0.3, -0.2, 0.05, 0.005, -0.005, 0.02)) *
+               SE3::Exp(0.1 * c.prev.w) * c.prev.T_rk;
+  guess.w += Twist(-2.0, 0.5, 0.0, 0.0, 0.0, 0.1);
+
+  CtIcp ct(CtIcpConfig::Lidar());
+  const auto r = ct.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  REQUIRE(r.ok());
+  const double ct_pose_err = TransError(r->state.T_rk, c.truth.T_rk);
+  const double ct_rot_err = (r->state.T_rk * c.truth.T_rk.Inverse()).Log().tail<3>().norm();
+  const double ct_vel_err = (r->state.w - c.truth.w).head<3>().norm();
+  const double ct_yawrate_err = std::abs(r->state.w[5] - c.truth.w[5]);
+  const double guess_vel_err = (guess.w - c.truth.w).head<3>().norm();
+
+  // Rigid point-to-plane ICP treats every point as if taken at the stamp.
+  std::vector<Eigen::Vector3d> src;
+  for (const auto& p : c.scan.points) src.push_back(c.T_rs * p.position.cast<double>());
+  IcpConfig rigid_cfg;
+  rigid_cfg.first_num_steps = 2;
+  rigid_cfg.initial_gates = {3.0, 1.0};
+  const auto rigid = RunIcp(rigid_cfg, src, c.map, guess.T_rk.Inverse());
+  REQUIRE(rigid.ok());
+  const double rigid_pose_err = TransError(rigid->T_ts.Inverse(), c.truth.T_rk);
+  const double rigid_rot_err =
+      (rigid->T_ts.Inverse() * c.truth.T_rk.Inverse()).Log().tail<3>().norm();
+  // Rigid velocity: finite difference from the (true) previous pose.
+  const Vector6d rigid_w = (rigid->T_ts.Inverse() * c.prev.T_rk.Inverse()).Log() / 0.1;
+  const double rigid_vel_err = (rigid_w - c.truth.w).head<3>().norm();
+  std::printf("CT: %.4f m %.5f rad, v err %.3f m/s (guess %.3f), yaw rate err %.4f, %d iters\n"
+              "rigid: %.4f m %.5f rad, v err %.3f m/s\n",
+              ct_pose_err, ct_rot_err, ct_vel_err, guess_vel_err, ct_yawrate_err, r->iterations,
+              rigid_pose_err, rigid_rot_err, rigid_vel_err);
+
+  CHECK(r->converged);
+  CHECK(r->matched_fraction > 0.9);
+  CHECK(ct_pose_err < 0.01);
+  // Roll/pitch rates are weakly observable within one sweep: a few mrad of slack.
+  CHECK(ct_rot_err < 3e-3);
+  CHECK(ct_vel_err < 0.2);
+  CHECK(ct_vel_err < 0.2 * guess_vel_err);
+  CHECK(ct_yawrate_err < 0.02);
+  CHECK(rigid_pose_err > 0.05);
+  CHECK(rigid_pose_err > 5.0 * ct_pose_err);
+  CHECK(rigid_rot_err > 4.0 * ct_rot_err);
+  CHECK(rigid_vel_err > 3.0 * ct_vel_err);
+  // The covariance is a proper inverse Hessian.
+  CHECK(r->covariance.isApprox(r->covariance.transpose(), 1e-9));
+  CHECK(r->pose_covariance.diagonal().minCoeff() > 0.0);
+}
+
+TEST_CASE("undistorting with the solved trajectory puts the sweep on the map") {
+  LidarCase c = MakeLidarCase();
+  const WnoaInterpolator truth(c.prev, c.truth);
+  const cloud::PointCloud in_k = UndistortToReference(c.scan, c.T_rs, truth);
+  double worst = 0.0;
+  const SyntheticScene yard = SyntheticScene::Yard();
+  // Every undistorted point lies on a scene surface: cast from 5 cm in front of it.
+  for (size_t j = 0; j < in_k.size(); j += 37) {
+    const Eigen::Vector3d p = in_k.points[j].position.cast<double>();
+    const Eigen::Vector3d n = in_k.points[j].normal.cast<double>();
+    const double d = yard.Cast(p + 0.05 * n, -n, nullptr);
+    worst = std::max(worst, std::abs(d - 0.05));
+  }
+  CHECK(worst < 1e-3);
+  const cloud::PointCloud in_r = UndistortToRobotFrame(c.scan, c.T_rs, truth);
+  const SE3 T_kr = c.truth.T_rk.Inverse();
+  CHECK((T_kr * in_r.points[5].position.cast<double>() -
+         in_k.points[5].position.cast<double>()).norm() < 1e-4);
+}
+
+TEST_CASE("CT-ICP rejects bad problems with a message") {
+  LidarCase c = MakeLidarCase();
+  CtIcp ct(CtIcpConfig::Lidar());
+  cloud::PointCloud empty;
+  CHECK_FALSE(ct.Run({&empty, c.T_rs, c.prev, c.truth, &c.map}).ok());
+  cloud::VoxelHashMap no_map;
+  CHECK_FALSE(ct.Run({&c.scan, c.T_rs, c.prev, c.truth, &no_map}).ok());
+  TrajectoryState late = c.prev;
+  late.t_s = c.truth.t_s + 1.0;
+  const auto r = ct.Run({&c.scan, c.T_rs, late, c.truth, &c.map});
+  REQUIRE_FALSE(r.ok());
+  CHECK(r.error().message.find("previous state") != std::string::npos);
+}
+
+struct RadarResult {
+  double pose_err, vel_err;
+};
+
+TEST_CASE("radar CT-ICP: the Doppler correction improves the velocity estimate") {
+  const SE3 T_rs(geometry::SO3::RotZ(0.01), Eigen::Vector3d(0.3, 0.0, 1.0));
+  TrajectoryState prev, truth;
+  prev.t_s = 1'600'000'000.0;
+  prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
+  prev.w = VarpiFromRobotTwist(Twist(13.7, 0.0, 0.0, 0.0, 0.0, 0.28));
+  truth.t_s = 1'600'000'000.25;
+  truth.w = VarpiFromRobotTwist(Twist(14.0, 0.0, 0.0, 0.0, 0.0, 0.3));
+  truth.T_rk = SE3::Exp(0.125 * (prev.w + truth.w)) * prev.T_rk;
+  const SyntheticScene yard = SyntheticScene::Yard();
+  internal::RadarModel model;
+  model.rays_per_azimuth = 2;
+  const cloud::PointCloud scan = internal::SimulateRadar(
+      yard, WnoaInterpolator(prev, truth), T_rs, 1'600'000'000'250'000, model);
+  REQUIRE(scan.size() > 600);
+  cloud::VoxelHashMap map({5.0, 200, 0.0});
+  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
+  TrajectoryState guess = prev;
+  guess.T_rk = SE3::Exp(Twist(0.5, 0.3, 0.0, 0.0, 0.0, 0.02)) * SE3::Exp(0.25 * prev.w) *
+               prev.T_rk;
+  guess.w += Twist(-2.0, 0.0, 0.0, 0.0, 0.0, 0.05);
+
+  auto run = [&](bool doppler) {
+    CtIcpConfig cfg = CtIcpConfig::Radar();
+    cfg.doppler = doppler;
+    CtIcp ct(cfg);
+    const auto r = ct.Run({&scan, T_rs, prev, guess, &map});
+    REQUIRE(r.ok());
+    CHECK(r->converged);
+    // Locked dimensions stay exactly planar.
+    CHECK(std::abs(r->state.w[2]) < 1e-12);
+    CHECK(std::abs(r->state.w[3]) < 1e-12);
+    return RadarResult{TransError(r->state.T_rk, truth.T_rk),
+                       (r->state.w - truth.w).head<3>().norm()};
+  };
+  const RadarResult with = run(true);
+  const RadarResult without = run(false);
+  std::printf("radar: with Doppler %.4f m, %.3f m/s; without %.4f m, %.3f m/s\n", with.pose_err,
+              with.vel_err, without.pose_err, without.vel_err);
+  CHECK(with.vel_err < 0.3);
+  CHECK(with.vel_err < 0.5 * without.vel_err);
+  CHECK(with.pose_err < 0.5 * without.pose_err);
+}
+
+}  // namespace
+}  // namespace whiteout::estimation

@@ -1,0 +1,132 @@
+#include "core/estimation/icp.h"
+
+#include <Eigen/LU>
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+
+#include <cmath>
+#include <deque>
+#include <string>
+
+#include "core/estimation/normal_equations.h"
+
+namespace whiteout::estimation {
+namespace {
+
+using geometry::Matrix6d;
+using geometry::SE3;
+using geometry::Vector6d;
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+struct Accumulator {
+  NormalEquations<6> ne;
+  size_t matched = 0;
+  double sq_dist = 0.0;
+  Accumulator& operator+=(const Accumulator& o) {
+    ne += o.ne;
+    matched += o.matched;
+    sq_dist += o.sq_dist;
+    return *this;
+  }
+};
+
+}  // namespace
+
+PosePriorError EvaluatePosePrior(const SE3& T_check, const SE3& T) {
+  // Exp(e) Exp(-d) ~= Exp(e - J_l(-e)^-1 d).
+  PosePriorError out;
+  out.e = (T_check * T.Inverse()).Log();
+  out.J = -SE3::LeftJacobianInverse(-out.e);
+  return out;
+}
+
+Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3d> source,
+                         const cloud::VoxelHashMap& target, const SE3& T_ts_init,
+                         const PosePrior* prior) {
+  if (source.empty()) return Error{"ICP: the source has no points"};
+  if (target.empty()) return Error{"ICP: the target map is empty"};
+  const bool p2plane = config.residual == IcpResidual::kPointToPlane;
+  std::array<bool, 6> free;
+  for (int i = 0; i < 6; ++i) free[i] = !config.planar_motion || kPlanarPoseDims[i];
+  Matrix6d prior_info = Matrix6d::Zero();
+  if (prior) prior_info = prior->covariance.inverse();
+
+  SE3 T = T_ts_init;
+  IcpResult result;
+  result.num_points = source.size();
+  std::deque<std::pair<double, double>> recent;
+  for (int iter = 0; iter < config.max_iterations; ++iter) {
+    const AssociationGates& g = iter < config.first_num_steps ? config.initial_gates
+                                                              : config.gates;
+    const float max_pair = static_cast<float>(g.max_pairing_dist_m);
+    const Accumulator acc = tbb::parallel_reduce(
+        tbb::blocked_range<size_t>(0, source.size(), 512), Accumulator{},
+        [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
+          for (size_t j = range.begin(); j != range.end(); ++j) {
+            const Eigen::Vector3d p = T * source[j];
+            const auto nn = target.Nearest(p.cast<float>(), max_pair);
+            if (nn.point == nullptr) continue;
+            const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+            Eigen::Matrix3d W;
+            if (p2plane) {
+              const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+              if (std::abs(nrm.dot(e)) > g.max_planar_dist_m) continue;
+              W = static_cast<double>(nn.point->score) * nrm * nrm.transpose();
+              W.diagonal().array() += config.info_floor;
+            } else {
+              W = config.point_to_point_info * Eigen::Matrix3d::Identity();
+            }
+            const double weight = config.loss.Weight(std::sqrt(e.dot(W * e)));
+            if (weight <= 0.0) continue;
+            // e = p_t - Exp(d) T q  =>  de/dd = -[I, -(Tq)^].
+            Eigen::Matrix<double, 3, 6> J;
+            J.leftCols<3>() = -Eigen::Matrix3d::Identity();
+            J.rightCols<3>() = geometry::Hat(p);
+            a.ne.Add(J, e, W, weight);
+            ++a.matched;
+            a.sq_dist += e.squaredNorm();
+          }
+          return a;
+        },
+        [](Accumulator a, const Accumulator& b) { return a += b; });
+
+    result.num_matched = acc.matched;
+    if (acc.matched < config.min_matched_points)
+      return Error{"ICP: only " + std::to_string(acc.matched) + " of " +
+                   std::to_string(source.size()) + " source points matched the target (need " +
+                   std::to_string(config.min_matched_points) + ")"};
+    result.rmse_m = std::sqrt(acc.sq_dist / static_cast<double>(acc.matched));
+
+    NormalEquations<6> ne = acc.ne;
+    if (prior) {
+      const PosePriorError pe = EvaluatePosePrior(prior->T_check, T);
+      ne.Add(pe.J, pe.e, prior_info);
+    }
+    const auto dx = ne.Solve(free, &result.covariance, config.locked_dim_variance);
+    if (!dx) return Error{"ICP: the Gauss-Newton system is singular (degenerate geometry)"};
+    T = SE3::Exp(*dx) * T;
+    result.iterations = iter + 1;
+
+    recent.emplace_back(dx->head<3>().norm(), dx->tail<3>().norm() * kRadToDeg);
+    const int window = std::max(1, config.convergence.averaging_num_steps);
+    if (static_cast<int>(recent.size()) > window) recent.pop_front();
+    if (iter + 1 >= config.first_num_steps && static_cast<int>(recent.size()) == window) {
+      double dt = 0.0, dr = 0.0;
+      for (const auto& [a, b] : recent) {
+        dt += a;
+        dr += b;
+      }
+      if (dt / window < config.convergence.trans_m && dr / window < config.convergence.rot_deg) {
+        result.converged = true;
+        break;
+      }
+    }
+  }
+  result.T_ts = T;
+  result.matched_fraction =
+      static_cast<double>(result.num_matched) / static_cast<double>(source.size());
+  return result;
+}
+
+}  // namespace whiteout::estimation
