@@ -73,6 +73,12 @@ Result<std::vector<PoseRecord>> ReadPoseCsv(const std::filesystem::path& path) {
 
     if (!header_seen) {
       header_seen = true;
+      int64_t first = 0;
+      const auto r = std::from_chars(f[0].data(), f[0].data() + f[0].size(), first);
+      if (!f[0].empty() && r.ec == std::errc() && r.ptr == f[0].data() + f[0].size()) {
+        return Error{Where(path, line_no) + ": no header line (the first line is data); "
+                     "expected GPSTime,easting,northing,..."};
+      }
       for (size_t c = 0; c < kPoseCsvColumns.size(); ++c) {
         if (c >= n || f[c] != kPoseCsvColumns[c]) {
           bool present = false;

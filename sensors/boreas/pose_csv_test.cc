@@ -143,6 +143,11 @@ TEST_CASE("pose CSV with a missing column names the file, line and column") {
   CHECK(Contains(r.error().message, "short_row.csv:3"));
   CHECK(Contains(r.error().message, "row has 12 columns, expected 13"));
   CHECK(Contains(r.error().message, "angvel_x"));
+  // Data without its header line.
+  WriteText(dir / "headless.csv", "1,1,2,3,0,0,0,0,0,0,0,0,0\n");
+  r = ReadPoseCsv(dir / "headless.csv");
+  REQUIRE_FALSE(r.ok());
+  CHECK(Contains(r.error().message, "headless.csv:1: no header line"));
   // A misordered header is named too.
   WriteText(dir / "swapped.csv",
             "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,"

@@ -15,6 +15,7 @@
 
 namespace whiteout::sensors {
 
+// Const methods only read files and immutable state: safe to call from several threads.
 class BoreasFolder final : public Sequence {
  public:
   // Lists the scans, reads the calibration (calib/T_applanix_lidar.txt is required) and
