@@ -1,0 +1,47 @@
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+
+package(default_visibility = ["//visibility:public"])
+
+# Reader for the RADIATE dataset's Navtech polar radar (PNG + timestamp file).
+cc_library(
+    name = "radiate",
+    srcs = [
+        "radiate_polar_scan.cc",
+        "radiate_radar_folder.cc",
+        "radiate_timestamps.cc",
+    ],
+    hdrs = [
+        "radiate_polar_scan.h",
+        "radiate_radar_folder.h",
+        "radiate_timestamps.h",
+    ],
+    deps = [
+        "//core/base:result",
+        "//sensors/boreas:types",
+        "@opencv",
+    ],
+)
+
+cc_test(
+    name = "radiate_reader_test",
+    srcs = ["radiate_reader_test.cc"],
+    deps = [
+        ":radiate",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+        "@opencv",
+    ],
+)
+
+# Acceptance on the real fog scans: BFAR at the paper's parameters finds persistent
+# structure (stable counts, targets that recur in the next scan).
+cc_test(
+    name = "radiate_bfar_test",
+    srcs = ["radiate_bfar_test.cc"],
+    deps = [
+        ":radiate",
+        "//sensors/radar",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
