@@ -7,14 +7,14 @@ namespace whiteout::apps {
 
 int RunOdometryCommand(int argc, char** argv);
 int RunEvalCommand(int argc, char** argv);
+int RunRegisterCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
       {"sim", "write a simulated Boreas sequence along a real or synthetic route", nullptr,
        "the simulator (sim/)"},
       {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", RunOdometryCommand},
-      {"register", "point-to-plane registration of two PLY clouds", nullptr,
-       "point-to-plane ICP (core/estimation)"},
+      {"register", "point-to-plane registration of two PLY clouds", RunRegisterCommand},
       {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,
        "the topometric map and pipeline (core/map, core/pipeline)"},
       {"repeat", "localize a sequence against a taught map", nullptr,
