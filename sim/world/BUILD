@@ -1,14 +1,45 @@
-load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+load("@rules_cc//cc:defs.bzl", "cc_binary", "cc_library", "cc_test")
 
 package(default_visibility = ["//visibility:public"])
 
 cc_library(
-    name = "world",
-    srcs = ["world.cc"],
-    hdrs = ["world.h"],
+    name = "random",
+    hdrs = ["random.h"],
+)
+
+# The types of the World API and the material table (no Embree).
+cc_library(
+    name = "world_types",
+    srcs = ["materials.cc"],
+    hdrs = [
+        "materials.h",
+        "world.h",
+    ],
     deps = [
         "//core/base:result",
         "@eigen",
+    ],
+)
+
+cc_library(
+    name = "world",
+    srcs = ["world.cc"],
+    deps = [
+        ":random",
+        ":world_types",
+        "//core/base:result",
+        "//sim/world/internal",
+        "@eigen",
         "@embree",
+    ],
+)
+
+cc_binary(
+    name = "world_build_bench",
+    srcs = ["world_build_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        ":world",
+        "//sensors/boreas:pose_csv",
     ],
 )

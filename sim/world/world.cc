@@ -2,8 +2,14 @@
 
 #include <embree3/rtcore.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "sim/world/internal/layout.h"
+#include "sim/world/internal/mesh_builder.h"
+#include "sim/world/internal/route_frame.h"
+#include "sim/world/materials.h"
 
 namespace whiteout::sim {
 
@@ -14,10 +20,11 @@ struct World::Impl {
   std::vector<Material> materials;
   std::vector<std::string> material_names;
   std::vector<WorldObject> objects;
-  std::vector<int> geometry_material;                 // Embree geomID -> material
+  std::vector<int> geometry_material;                   // Embree geomID -> material
   std::vector<std::vector<uint32_t>> primitive_object;  // geomID, primID -> object
   size_t num_triangles = 0;
-  double ground_z = 0;
+  std::optional<internal::RouteFrame> route;
+  float top_z = 0;  // above everything: start of the downward ground rays
 
   ~Impl() {
     if (scene) rtcReleaseScene(scene);
@@ -32,35 +39,82 @@ Result<std::unique_ptr<World>> World::Build(const WorldConfig& config) {
   if (config.centerline_enu.size() < 2) {
     return Error{"sim/world: the route centerline needs at least 2 points"};
   }
+  if (!(config.corridor_m > 10.0)) return Error{"sim/world: corridor_m must exceed 10 m"};
   auto impl = std::make_unique<Impl>();
   impl->config = config;
-  impl->device = rtcNewDevice(nullptr);
+  for (const auto& e : MaterialTable()) {
+    impl->materials.push_back(e.material);
+    impl->material_names.push_back(e.name);
+  }
+  std::vector<Eigen::Vector3d> local;
+  local.reserve(config.centerline_enu.size());
+  for (const auto& p : config.centerline_enu) local.push_back(p - config.origin_enu);
+  auto route = internal::RouteFrame::Build(local, 2.0, config.sensor_height_m);
+  if (!route.ok()) return route.error();
+  impl->route = std::move(route).value();
+
+  internal::MeshBuilder mesh(kNumMaterials);
+  if (Status st = internal::BuildLayout(*impl->route, config, mesh, impl->objects); !st.ok()) {
+    return st.error();
+  }
+
+  // Object bounding boxes from their triangles.
+  std::vector<Eigen::Vector3f> lo(impl->objects.size(), Eigen::Vector3f::Constant(1e30f));
+  std::vector<Eigen::Vector3f> hi(impl->objects.size(), Eigen::Vector3f::Constant(-1e30f));
+  float top = -1e30f;
+  for (const auto& m : mesh.meshes()) {
+    for (size_t t = 0; t < m.object_of_triangle.size(); ++t) {
+      const uint32_t o = m.object_of_triangle[t];
+      for (int k = 0; k < 3; ++k) {
+        const size_t v = m.indices[3 * t + static_cast<size_t>(k)];
+        const Eigen::Vector3f p(m.vertices[3 * v], m.vertices[3 * v + 1], m.vertices[3 * v + 2]);
+        lo[o] = lo[o].cwiseMin(p);
+        hi[o] = hi[o].cwiseMax(p);
+        top = std::max(top, p.z());
+      }
+    }
+  }
+  for (size_t o = 0; o < impl->objects.size(); ++o) {
+    impl->objects[o].center_local = (lo[o] + hi[o]) / 2;
+    impl->objects[o].half_extent = ((hi[o] - lo[o]) / 2).cwiseMax(0.f);
+  }
+  impl->top_z = top + 10.f;
+
+  impl->device = rtcNewDevice("threads=1");
   if (!impl->device) return Error{"sim/world: rtcNewDevice failed"};
   impl->scene = rtcNewScene(impl->device);
-  impl->materials.push_back({0.12f, 0.05f, 0.f, 0.f});
-  impl->material_names.push_back("asphalt");
-  // Skeleton: one large ground quad at the first centerline point's road height.
-  Eigen::Vector3d p0 = config.centerline_enu.front() - config.origin_enu;
-  impl->ground_z = p0.z() - config.sensor_height_m;
-  RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
-  float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
-                                                         RTC_FORMAT_FLOAT3, 12, 4));
-  const float h = 1e4f, z = static_cast<float>(impl->ground_z);
-  const float vs[12] = {-h, -h, z, h, -h, z, h, h, z, -h, h, z};
-  for (int i = 0; i < 12; ++i) v[i] = vs[i];
-  unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 12, 2));
-  const unsigned is[6] = {0, 1, 2, 0, 2, 3};
-  for (int i = 0; i < 6; ++i) idx[i] = is[i];
-  rtcCommitGeometry(g);
-  rtcAttachGeometry(impl->scene, g);
-  rtcReleaseGeometry(g);
+  rtcSetSceneBuildQuality(impl->scene, RTC_BUILD_QUALITY_MEDIUM);
+  for (int mat = 0; mat < kNumMaterials; ++mat) {
+    auto& m = mesh.meshes()[static_cast<size_t>(mat)];
+    if (m.indices.empty()) continue;
+    RTCGeometry g = rtcNewGeometry(impl->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    const size_t nv = m.vertices.size() / 3, nt = m.indices.size() / 3;
+    float* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                           RTC_FORMAT_FLOAT3, 3 * sizeof(float), nv));
+    unsigned* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), nt));
+    if (!v || !idx) {
+      rtcReleaseGeometry(g);
+      return Error{"sim/world: Embree could not allocate geometry buffers"};
+    }
+    std::copy(m.vertices.begin(), m.vertices.end(), v);
+    std::copy(m.indices.begin(), m.indices.end(), idx);
+    rtcCommitGeometry(g);
+    const unsigned geom_id = rtcAttachGeometry(impl->scene, g);
+    rtcReleaseGeometry(g);
+    if (impl->geometry_material.size() <= geom_id) {
+      impl->geometry_material.resize(geom_id + 1, 0);
+      impl->primitive_object.resize(geom_id + 1);
+    }
+    impl->geometry_material[geom_id] = mat;
+    impl->primitive_object[geom_id] = std::move(m.object_of_triangle);
+    impl->num_triangles += nt;
+    m = internal::MaterialMesh{};  // free the staging copy
+  }
   rtcCommitScene(impl->scene);
-  impl->geometry_material.push_back(0);
-  impl->primitive_object.push_back({0, 0});
-  impl->objects.push_back({ObjectKind::kGround, Eigen::Vector3f(0, 0, z),
-                           Eigen::Vector3f(h, h, 0)});
-  impl->num_triangles = 2;
+  if (rtcGetDeviceError(impl->device) != RTC_ERROR_NONE) {
+    return Error{"sim/world: Embree failed to build the scene"};
+  }
   return std::unique_ptr<World>(new World(std::move(impl)));
 }
 
@@ -120,6 +174,29 @@ int World::AllHits(const Eigen::Vector3f& origin_local, const Eigen::Vector3f& d
   return n;
 }
 
-double World::GroundZ(double, double) const { return impl_->ground_z; }
+double World::GroundZ(double x_local, double y_local) const {
+  // Cast down from above everything, skipping non-ground objects (cars, crowns, roofs).
+  const Eigen::Vector3f o(static_cast<float>(x_local), static_cast<float>(y_local), impl_->top_z);
+  const Eigen::Vector3f down(0, 0, -1);
+  float near_m = 0;
+  for (int i = 0; i < 64; ++i) {
+    auto hit = FirstHit(o, down, near_m, 1e5f);
+    if (!hit) break;
+    if (impl_->objects[hit->geometry_id].kind == ObjectKind::kGround) {
+      return static_cast<double>(impl_->top_z) - hit->range_m;
+    }
+    near_m = static_cast<float>(hit->range_m) + 1e-3f;
+  }
+  // Outside the corridor: the road height at the nearest route sample.
+  const auto& S = impl_->route->samples();
+  const Eigen::Vector2d p(x_local, y_local);
+  size_t best = 0;
+  double best_d2 = 1e300;
+  for (size_t i = 0; i < S.size(); ++i) {
+    const double d2 = (S[i].p - p).squaredNorm();
+    if (d2 < best_d2) best_d2 = d2, best = i;
+  }
+  return S[best].ground_z;
+}
 
 }  // namespace whiteout::sim

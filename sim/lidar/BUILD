@@ -1,0 +1,36 @@
+load("@rules_cc//cc:defs.bzl", "cc_binary", "cc_library", "cc_test")
+
+package(default_visibility = ["//visibility:public"])
+
+cc_library(
+    name = "lidar",
+    srcs = [
+        "alpha_prime.cc",
+        "lidar_simulator.cc",
+    ],
+    hdrs = [
+        "alpha_prime.h",
+        "lidar_simulator.h",
+    ],
+    deps = [
+        "//core/geometry",
+        "//sensors/boreas:types",
+        "//sim/weather",
+        "//sim/weather:lidar_weather",
+        "//sim/world",
+        "//sim/world:random",
+        "@eigen",
+        "@tbb",
+    ],
+)
+
+cc_binary(
+    name = "lidar_bench",
+    srcs = ["lidar_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        ":lidar",
+        "//sensors/boreas:pose_csv",
+        "//sim/world",
+    ],
+)

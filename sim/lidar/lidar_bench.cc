@@ -1,0 +1,91 @@
+// Benchmark: Alpha-Prime sweeps along the real Glen Shields route (2021-08-05 ground
+// truth, default world: seed 1, summer), with the sensor moving along the real poses.
+// Reports sweeps per second, points per sweep, and the same under snow.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+
+#include "sensors/boreas/pose_csv.h"
+#include "sim/lidar/lidar_simulator.h"
+#include "sim/world/world.h"
+
+namespace {
+
+using whiteout::geometry::SE3;
+
+std::filesystem::path FindPoses(int argc, char** argv) {
+  if (argc > 1) return argv[1];
+  for (const char* p : {"../shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv",
+                        "/work/shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv"}) {
+    if (std::filesystem::exists(p)) return p;
+  }
+  return {};
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace whiteout;
+  auto poses = boreas::ReadPoseCsv(FindPoses(argc, argv));
+  if (!poses.ok()) {
+    std::fprintf(stderr, "lidar_bench: %s\n", poses.error().message.c_str());
+    return 1;
+  }
+  sim::WorldConfig wc;
+  wc.origin_enu = poses->front().T_enu_sensor.Translation();
+  for (const auto& p : *poses) wc.centerline_enu.push_back(p.T_enu_sensor.Translation());
+  auto world = sim::World::Build(wc);
+  if (!world.ok()) {
+    std::fprintf(stderr, "lidar_bench: %s\n", world.error().message.c_str());
+    return 1;
+  }
+  const SE3 T_local_enu(geometry::SO3(), -wc.origin_enu);
+  // Ground-truth lidar pose at any time: interpolated on SE(3) between records.
+  auto pose_at = [&](double t_s) {
+    const int64_t t_us = static_cast<int64_t>(std::llround(t_s * 1e6));
+    auto it = std::lower_bound(poses->begin(), poses->end(), t_us,
+                               [](const boreas::PoseRecord& r, int64_t t) { return r.t_us < t; });
+    if (it == poses->begin()) return T_local_enu * it->T_enu_sensor;
+    if (it == poses->end()) return T_local_enu * poses->back().T_enu_sensor;
+    const auto& a = *(it - 1);
+    const auto& b = *it;
+    const double u = double(t_us - a.t_us) / double(b.t_us - a.t_us);
+    const SE3 d = a.T_enu_sensor.Inverse() * b.T_enu_sensor;
+    return T_local_enu * a.T_enu_sensor * SE3::Exp(u * d.Log());
+  };
+  struct Case {
+    const char* name;
+    sim::Weather weather;
+  };
+  sim::Weather snow;
+  snow.snow_mm_h = 2.5;
+  const Case cases[] = {{"clear", {}}, {"snow 2.5 mm/h", snow}};
+  const int kSweeps = 40;
+  for (const Case& c : cases) {
+    sim::LidarConfig lc;
+    lc.weather = c.weather;
+    sim::LidarSimulator lidar(**world, lc);
+    size_t points = 0, particle = 0, near5 = 0;
+    std::vector<sim::LidarEchoSource> src;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kSweeps; ++i) {
+      const auto& rec = (*poses)[static_cast<size_t>(100 + i * 250) % poses->size()];
+      const auto scan = lidar.Sweep(rec.t_us, pose_at, static_cast<uint64_t>(i), &src);
+      points += scan.points.size();
+      for (size_t j = 0; j < src.size(); ++j) {
+        if (src[j] == sim::LidarEchoSource::kSurface) continue;
+        ++particle;
+        const auto& p = scan.points[j];
+        near5 += p.x * p.x + p.y * p.y + p.z * p.z < 25.f;
+      }
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("lidar_bench %s: %d sweeps in %.2f s = %.1f sweeps/s, %.0f points/sweep "
+                "(%.0f from particles, %.0f%% of them within 5 m; world %zu triangles)\n",
+                c.name, kSweeps, s, kSweeps / s, double(points) / kSweeps,
+                double(particle) / kSweeps, particle ? 100.0 * near5 / particle : 0.0,
+                (*world)->num_triangles());
+  }
+  return 0;
+}

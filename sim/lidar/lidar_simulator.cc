@@ -1,0 +1,178 @@
+#include "sim/lidar/lidar_simulator.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "sim/lidar/alpha_prime.h"
+#include "sim/world/materials.h"
+#include "sim/world/random.h"
+
+namespace whiteout::sim {
+
+LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config)
+    : world_(world),
+      config_(config),
+      detection_power_(0.1 / (config.range_at_10_percent_m * config.range_at_10_percent_m)),
+      weather_model_(config.weather, config.optics, detection_power_) {
+  for (double e : AlphaPrimeElevationsDeg()) {
+    cos_elev_.push_back(static_cast<float>(std::cos(e * M_PI / 180.0)));
+    sin_elev_.push_back(static_cast<float>(std::sin(e * M_PI / 180.0)));
+  }
+  is_ground_material_.assign(static_cast<size_t>(world.num_materials()), 0);
+  for (int m : {kMatAsphalt, kMatLanePaint, kMatConcrete}) {
+    if (m < world.num_materials()) is_ground_material_[static_cast<size_t>(m)] = 1;
+  }
+}
+
+double LidarSimulator::FiringTimeOffsetS(int k) const {
+  const double n = config_.firings_per_revolution;
+  return ((k + 0.5) / n - 0.5) / config_.rotation_hz;
+}
+
+double LidarSimulator::FiringAzimuthRad(int k) const {
+  return M_PI - 2.0 * M_PI * (k + 0.5) / config_.firings_per_revolution;
+}
+
+boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_local_lidar,
+                                        uint64_t seed,
+                                        std::vector<LidarEchoSource>* sources) const {
+  const int n_fire = config_.firings_per_revolution;
+  constexpr int kLasers = kAlphaPrimeLasers;
+  const double t_mid = stamp_us * 1e-6;
+  // Poses first, on this thread: the caller's function need not be thread-safe.
+  std::vector<Eigen::Matrix3f> R(static_cast<size_t>(n_fire));
+  std::vector<Eigen::Vector3f> O(static_cast<size_t>(n_fire));
+  std::vector<uint8_t> blocked(static_cast<size_t>(n_fire));
+  for (int k = 0; k < n_fire; ++k) {
+    const geometry::SE3 T = T_local_lidar(t_mid + FiringTimeOffsetS(k));
+    R[static_cast<size_t>(k)] = T.Rotation().Matrix().cast<float>();
+    O[static_cast<size_t>(k)] = T.Translation().cast<float>();
+    blocked[static_cast<size_t>(k)] = LidarAzimuthBlocked(config_.weather, FiringAzimuthRad(k));
+  }
+  std::vector<boreas::LidarPoint> slots(static_cast<size_t>(n_fire) * kLasers);
+  std::vector<uint8_t> state(slots.size(), 0);  // 0 none, 1 + LidarEchoSource
+
+  const double p_det = detection_power_;
+  const double wet = weather_model_.road_wetness();
+  const float max_range = static_cast<float>(config_.max_range_m);
+  const float min_range = static_cast<float>(config_.min_range_m);
+  const bool particles = config_.weather.snow_mm_h > 0 || config_.weather.rain_mm_h > 0;
+  const bool fog = config_.weather.fog_alpha > 0;
+
+  tbb::parallel_for(tbb::blocked_range<int>(0, n_fire, 8), [&](const tbb::blocked_range<int>& br) {
+    for (int k = br.begin(); k != br.end(); ++k) {
+      if (blocked[static_cast<size_t>(k)]) continue;
+      const double az = FiringAzimuthRad(k);
+      const float ca = static_cast<float>(std::cos(az)), sa = static_cast<float>(std::sin(az));
+      const Eigen::Matrix3f& Rk = R[static_cast<size_t>(k)];
+      const Eigen::Vector3f& o = O[static_cast<size_t>(k)];
+      const float t_rel = static_cast<float>(FiringTimeOffsetS(k));
+      for (int l = 0; l < kLasers; ++l) {
+        Rng rng(HashSeed({seed, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
+        const Eigen::Vector3f d_s(cos_elev_[static_cast<size_t>(l)] * ca,
+                                  cos_elev_[static_cast<size_t>(l)] * sa,
+                                  sin_elev_[static_cast<size_t>(l)]);
+        const Eigen::Vector3f d = Rk * d_s;
+        // Hard target; partially transparent surfaces (foliage, chain-link) let a ray through.
+        std::optional<SurfaceHit> hit;
+        float near_m = min_range;
+        for (int pass = 0; pass < 8; ++pass) {
+          hit = world_.FirstHit(o, d, near_m, max_range);
+          if (!hit) break;
+          const float tx = world_.material(hit->material_id).lidar_transmission;
+          if (tx > 0 && rng.Uniform() < tx) {
+            near_m = static_cast<float>(hit->range_m) + 0.05f;
+            hit.reset();
+            continue;
+          }
+          break;
+        }
+        double best_power = 0, best_range = 0, best_intensity = 0;
+        LidarEchoSource best_source = LidarEchoSource::kSurface;
+        bool have = false;
+        if (hit) {
+          const Material& m = world_.material(hit->material_id);
+          double rho = m.lidar_reflectivity;
+          double cos_f = std::max(0.0, hit->cos_incidence);
+          if (wet > 0 && is_ground_material_[static_cast<size_t>(hit->material_id)]) {
+            // A wet road is more specular: less diffuse albedo, faster fall-off at grazing.
+            rho *= 1.0 - 0.5 * wet;
+            cos_f = std::pow(cos_f, 1.0 + 2.0 * wet);
+          }
+          const bool retro = m.lidar_reflectivity >= 0.9f;
+          const double r = hit->range_m;
+          const double power = rho * cos_f * (retro ? config_.retroreflector_gain : 1.0) *
+                               weather_model_.Transmission(r) / (r * r);
+          // Soft threshold: detection probability is logistic in ln(power / P_det).
+          const double x = std::log(std::max(power, 1e-300) / p_det) / config_.detection_softness;
+          if (rng.Uniform() < 1.0 / (1.0 + std::exp(-x))) {
+            have = true;
+            best_power = power;
+            best_range = r;
+            const double inc = 0.25 + 0.75 * hit->cos_incidence;
+            best_intensity = retro ? 100.0 + 155.0 * std::min(1.0, power * r * r / 2.0)
+                                   : 100.0 * rho * inc * weather_model_.Transmission(r);
+          }
+        }
+        if (particles) {
+          const double limit = hit ? hit->range_m : config_.max_range_m;
+          if (auto e = weather_model_.StrongestParticle(rng, limit); e && e->power > best_power) {
+            have = true;
+            best_power = e->power;
+            best_range = e->range_m;
+            best_intensity = 100.0 * e->power * e->range_m * e->range_m;
+            best_source = LidarEchoSource::kParticle;
+          }
+        }
+        if (fog) {
+          const double limit = hit ? hit->range_m : config_.max_range_m;
+          if (auto e = weather_model_.FogEcho(rng, limit); e && e->power > best_power) {
+            have = true;
+            best_power = e->power;
+            best_range = e->range_m;
+            best_intensity = 100.0 * e->power * e->range_m * e->range_m;
+            best_source = LidarEchoSource::kFog;
+          }
+        }
+        if (!have) continue;
+        // Range noise grows as the echo weakens towards the detection threshold.
+        const double sigma = config_.range_noise_m * std::sqrt(1.0 + 10.0 * p_det / best_power);
+        const double range = best_range + sigma * rng.Normal();
+        if (range < config_.min_range_m || range > config_.max_range_m) continue;
+        const double intensity = std::clamp(
+            std::round(best_intensity + config_.intensity_noise * rng.Normal()), 0.0, 255.0);
+        const size_t slot = static_cast<size_t>(k) * kLasers + static_cast<size_t>(l);
+        boreas::LidarPoint& p = slots[slot];
+        const Eigen::Vector3f xyz = d_s * static_cast<float>(range);
+        p.x = xyz.x();
+        p.y = xyz.y();
+        p.z = xyz.z();
+        p.intensity = static_cast<float>(intensity);
+        p.laser_id = static_cast<float>(l);
+        p.t = t_rel;
+        state[slot] = static_cast<uint8_t>(1 + static_cast<int>(best_source));
+      }
+    }
+  });
+
+  boreas::LidarScan scan;
+  scan.stamp_us = stamp_us;
+  size_t n = 0;
+  for (uint8_t s : state) n += s != 0;
+  scan.points.reserve(n);
+  if (sources) {
+    sources->clear();
+    sources->reserve(n);
+  }
+  for (size_t i = 0; i < slots.size(); ++i) {
+    if (!state[i]) continue;
+    scan.points.push_back(slots[i]);
+    if (sources) sources->push_back(static_cast<LidarEchoSource>(state[i] - 1));
+  }
+  return scan;
+}
+
+}  // namespace whiteout::sim

@@ -1,0 +1,74 @@
+// Velodyne Alpha-Prime simulator: one firing of 128 lasers every 0.2 deg of a 10 Hz
+// revolution, each firing at its own time and sensor pose (real motion distortion), ray
+// cast into the World, with range noise, intensity from albedo and incidence, dropouts of
+// weak echoes, and the weather of sim/weather (snow/rain particles, fog, window blockage).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <vector>
+
+#include "core/geometry/se3.h"
+#include "sensors/boreas/lidar_scan.h"
+#include "sim/weather/lidar_weather.h"
+#include "sim/weather/weather.h"
+#include "sim/world/world.h"
+
+namespace whiteout::sim {
+
+struct LidarConfig {
+  double rotation_hz = 10.0;
+  int firings_per_revolution = 1800;  // 0.2 deg azimuth steps
+  double range_noise_m = 0.03;        // 1-sigma range noise for a strong echo
+  double min_range_m = 1.0;
+  double max_range_m = 300.0;
+  // A 10 % Lambertian target at normal incidence is detected half the time at this range;
+  // this sets the receiver's detection power (0.1 / R^2).
+  double range_at_10_percent_m = 220.0;
+  // Width of the detection curve in ln(power): echoes near the threshold drop out at random.
+  double detection_softness = 0.35;
+  // Retro-reflective sheeting (albedo >= 0.9) returns this much more than a Lambertian disc.
+  double retroreflector_gain = 8.0;
+  double intensity_noise = 1.5;  // intensity units, 1-sigma
+  LidarOptics optics;
+  Weather weather;
+};
+
+// Pose of the lidar in the world's local frame at absolute time t_s (seconds, same clock
+// as stamp_us * 1e-6). Called once per firing, from the calling thread only.
+using LidarPoseAt = std::function<geometry::SE3(double t_s)>;
+
+// Where a simulated point came from (ground truth for tests and statistics).
+enum class LidarEchoSource : uint8_t { kSurface = 0, kParticle = 1, kFog = 2 };
+
+class LidarSimulator {
+ public:
+  LidarSimulator(const World& world, const LidarConfig& config);
+
+  const LidarConfig& config() const { return config_; }
+  double detection_power() const { return detection_power_; }
+  const LidarWeatherModel& weather_model() const { return weather_model_; }
+
+  // One sweep whose temporal middle is stamp_us. Points are in the lidar frame at their
+  // own firing time; t is relative to stamp_us. Every random draw derives from `seed`
+  // and the firing/laser index, so the result does not depend on thread scheduling.
+  // sources (optional) receives one entry per point.
+  boreas::LidarScan Sweep(int64_t stamp_us, const LidarPoseAt& T_local_lidar, uint64_t seed,
+                          std::vector<LidarEchoSource>* sources = nullptr) const;
+
+  // Time of firing k relative to the sweep middle, and its azimuth in the lidar frame
+  // (radians; the head turns clockwise seen from above, from +pi down to -pi, so the
+  // sweep starts and ends looking backwards).
+  double FiringTimeOffsetS(int k) const;
+  double FiringAzimuthRad(int k) const;
+
+ private:
+  const World& world_;
+  LidarConfig config_;
+  double detection_power_;
+  LidarWeatherModel weather_model_;
+  std::vector<float> cos_elev_, sin_elev_;
+  std::vector<uint8_t> is_ground_material_;
+};
+
+}  // namespace whiteout::sim

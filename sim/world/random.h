@@ -1,0 +1,75 @@
+// Counter-based deterministic random numbers: a generator is seeded from a hash of the
+// caller's seed and its own indices (firing, laser, object), so results do not depend on
+// evaluation order or thread scheduling.
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <initializer_list>
+
+namespace whiteout::sim {
+
+inline uint64_t SplitMix64(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+// Order-sensitive hash of a list of integers.
+inline uint64_t HashSeed(std::initializer_list<uint64_t> values) {
+  uint64_t h = 0x243F6A8885A308D3ull;
+  for (uint64_t v : values) h = SplitMix64(h ^ SplitMix64(v));
+  return h;
+}
+
+// Small, fast generator (splitmix64 stream); cheap to construct per firing or per object.
+class Rng {
+ public:
+  explicit Rng(uint64_t seed) : state_(seed) {}
+  uint64_t Next() {
+    state_ += 0x9E3779B97F4A7C15ull;
+    uint64_t z = state_;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
+  // Uniform in [0, 1).
+  double Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
+  double Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
+  bool Bernoulli(double p) { return Uniform() < p; }
+  int UniformInt(int lo, int hi_inclusive) {
+    return lo + static_cast<int>(Uniform() * (hi_inclusive - lo + 1));
+  }
+  // Standard normal (Box-Muller; the second value is discarded to keep the state simple).
+  double Normal() {
+    double u1 = Uniform();
+    if (u1 < 1e-300) u1 = 1e-300;
+    const double u2 = Uniform();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
+  double Exponential(double rate) {
+    return -std::log(1.0 - Uniform()) / rate;
+  }
+  // Poisson count (Knuth for small means, normal approximation above).
+  int Poisson(double mean) {
+    if (mean <= 0) return 0;
+    if (mean > 30) {
+      const double x = mean + std::sqrt(mean) * Normal();
+      return x < 0 ? 0 : static_cast<int>(x + 0.5);
+    }
+    const double l = std::exp(-mean);
+    int k = 0;
+    double p = Uniform();
+    while (p > l) {
+      ++k;
+      p *= Uniform();
+    }
+    return k;
+  }
+
+ private:
+  uint64_t state_;
+};
+
+}  // namespace whiteout::sim
