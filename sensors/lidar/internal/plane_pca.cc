@@ -9,14 +9,14 @@ PlaneFit FitPlane(const NeighbourMoments& m) {
   PlaneFit fit;
   if (m.count < 3) return fit;
   const double inv = 1.0 / m.count;
-  const double mx = m.sx * inv, my = m.sy * inv, mz = m.sz * inv;
+  const double mx = double(m.sx) * inv, my = double(m.sy) * inv, mz = double(m.sz) * inv;
   Eigen::Matrix3d c;
-  c(0, 0) = m.sxx * inv - mx * mx;
-  c(0, 1) = c(1, 0) = m.sxy * inv - mx * my;
-  c(0, 2) = c(2, 0) = m.sxz * inv - mx * mz;
-  c(1, 1) = m.syy * inv - my * my;
-  c(1, 2) = c(2, 1) = m.syz * inv - my * mz;
-  c(2, 2) = m.szz * inv - mz * mz;
+  c(0, 0) = double(m.sxx) * inv - mx * mx;
+  c(0, 1) = c(1, 0) = double(m.sxy) * inv - mx * my;
+  c(0, 2) = c(2, 0) = double(m.sxz) * inv - mx * mz;
+  c(1, 1) = double(m.syy) * inv - my * my;
+  c(1, 2) = c(2, 1) = double(m.syz) * inv - my * mz;
+  c(2, 2) = double(m.szz) * inv - mz * mz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(c);  // eigenvalues ascending
   const Eigen::Vector3d l = es.eigenvalues();
