@@ -18,7 +18,8 @@ cc_library(
         "//core/base:result",
         "//core/geometry",
         "//sensors/boreas:types",
-        "//sim/route/internal:gt_files",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:pose_csv",
     ],
 )
 
@@ -36,7 +37,7 @@ cc_test(
     srcs = ["route_test.cc"],
     deps = [
         ":route",
-        "//sim/route/internal:gt_files",
+        "//sensors/boreas:pose_csv",
         "//tests/support:shared_data",
         "//third_party:doctest_main",
     ],

@@ -4,7 +4,8 @@
 #include <cmath>
 #include <ctime>
 
-#include "sim/route/internal/gt_files.h"
+#include "sensors/boreas/calib_file.h"
+#include "sensors/boreas/pose_csv.h"
 
 namespace whiteout::sim {
 
@@ -55,9 +56,9 @@ std::string BoreasSequenceName(int64_t t_us) {
 }
 
 Result<boreas::Calibration> LoadBoreasCalibration(const fs::path& calib_folder) {
-  auto a = internal::ReadTransform(calib_folder / "T_applanix_lidar.txt");
+  auto a = boreas::ReadTransform(calib_folder / "T_applanix_lidar.txt");
   if (!a) return a.error();
-  auto r = internal::ReadTransform(calib_folder / "T_radar_lidar.txt");
+  auto r = boreas::ReadTransform(calib_folder / "T_radar_lidar.txt");
   if (!r) return r.error();
   boreas::Calibration c;
   c.T_applanix_lidar = *a;
@@ -74,13 +75,13 @@ Result<Route> LoadBoreasRoute(const fs::path& gt_folder, const fs::path& calib_f
   if (!calib) return calib.error();
   // A drive's own lidar-to-applanix extrinsic wins over the generic one.
   if (fs::exists(gt_folder / "calib" / "T_applanix_lidar.txt")) {
-    auto a = internal::ReadTransform(gt_folder / "calib" / "T_applanix_lidar.txt");
+    auto a = boreas::ReadTransform(gt_folder / "calib" / "T_applanix_lidar.txt");
     if (!a) return a.error();
     calib->T_applanix_lidar = *a;
   }
-  auto lidar = internal::ReadPoseCsv(gt_folder / "applanix" / "lidar_poses.csv");
+  auto lidar = boreas::ReadPoseCsv(gt_folder / "applanix" / "lidar_poses.csv");
   if (!lidar) return lidar.error();
-  auto radar = internal::ReadPoseCsv(gt_folder / "applanix" / "radar_poses.csv");
+  auto radar = boreas::ReadPoseCsv(gt_folder / "applanix" / "radar_poses.csv");
   if (!radar) return radar.error();
 
   std::vector<TrajectorySample> samples;
@@ -276,6 +277,36 @@ Result<Route> MakeSyntheticRoute(const SyntheticRouteConfig& cfg) {
                  " s)"};
   route.centerline_enu = Centerline(route.trajectory, t0, t1);
   return route;
+}
+
+Result<Route> CropRoute(const Route& route, double start_m, double length_m) {
+  if (!(start_m >= 0) || !(length_m > 0))
+    return Error{"route " + route.name + ": start_m must be >= 0 and length_m > 0"};
+  const std::vector<double> cum = route.trajectory.CumulativeDistanceM();
+  if (start_m >= cum.back())
+    return Error{"route " + route.name + ": start_m " + std::to_string(start_m) +
+                 " is beyond the route's length " + std::to_string(cum.back()) + " m"};
+  Route out = route;
+  auto keep = [&](const std::vector<int64_t>& in, std::vector<int64_t>* kept) {
+    kept->clear();
+    for (int64_t t : in) {
+      const double d = DistanceAt(route.trajectory, cum, t);
+      if (d >= start_m && d <= start_m + length_m) kept->push_back(t);
+    }
+  };
+  keep(route.lidar_times_us, &out.lidar_times_us);
+  keep(route.radar_times_us, &out.radar_times_us);
+  if (out.lidar_times_us.empty() && out.radar_times_us.empty())
+    return Error{"route " + route.name + ": no frame between " + std::to_string(start_m) +
+                 " and " + std::to_string(start_m + length_m) + " m"};
+  int64_t f0 = INT64_MAX, f1 = INT64_MIN;
+  for (auto* v : {&out.lidar_times_us, &out.radar_times_us}) {
+    if (v->empty()) continue;
+    f0 = std::min(f0, v->front());
+    f1 = std::max(f1, v->back());
+  }
+  out.centerline_enu = Centerline(route.trajectory, f0 - 2 * kRadarSweepUs, f1 + 2 * kRadarSweepUs);
+  return out;
 }
 
 }  // namespace whiteout::sim

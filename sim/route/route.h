@@ -53,6 +53,10 @@ struct SyntheticRouteConfig {
 };
 Result<Route> MakeSyntheticRoute(const SyntheticRouteConfig& config);
 
+// The frames of `route` whose vehicle position lies between start_m and start_m + length_m
+// of path (the centerline is cut to match); an error if none do.
+Result<Route> CropRoute(const Route& route, double start_m, double length_m);
+
 // The real Boreas extrinsics from a folder with T_applanix_lidar.txt and T_radar_lidar.txt.
 Result<boreas::Calibration> LoadBoreasCalibration(const std::filesystem::path& calib_folder);
 

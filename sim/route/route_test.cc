@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-#include "sim/route/internal/gt_files.h"
+#include "sensors/boreas/pose_csv.h"
 #include "tests/support/shared_data.h"
 
 namespace whiteout::sim {
@@ -19,8 +19,8 @@ TEST_CASE("a window of the real drive uses the real stamps and reproduces the re
   auto route = LoadBoreasRoute(kDrive(), kCalib(), 1000.0, 150.0);
   REQUIRE_MESSAGE(route.ok(), route.error().message);
   CHECK(route->name == "boreas-2021-08-05-13-34");
-  auto lidar = internal::ReadPoseCsv(kDrive() / "applanix/lidar_poses.csv");
-  auto radar = internal::ReadPoseCsv(kDrive() / "applanix/radar_poses.csv");
+  auto lidar = boreas::ReadPoseCsv(kDrive() / "applanix/lidar_poses.csv");
+  auto radar = boreas::ReadPoseCsv(kDrive() / "applanix/radar_poses.csv");
   REQUIRE(lidar.ok());
   REQUIRE(radar.ok());
   REQUIRE(route->lidar_times_us.size() > 10);
@@ -76,7 +76,7 @@ TEST_CASE("a window of the real drive uses the real stamps and reproduces the re
 }
 
 TEST_CASE("the file angular velocities are body rates consistent with the attitudes") {
-  auto lidar = internal::ReadPoseCsv(kDrive() / "applanix/lidar_poses.csv");
+  auto lidar = boreas::ReadPoseCsv(kDrive() / "applanix/lidar_poses.csv");
   REQUIRE(lidar.ok());
   int good = 0, n = 0;
   for (size_t i = 3000; i < 3400; ++i) {
@@ -129,6 +129,16 @@ TEST_CASE("a synthetic route follows its waypoints with the lateral offset and s
   CHECK(route->trajectory.StateAt(route->trajectory.end_us(), T_lidar_app).velocity_enu.norm() < 0.1);
   CHECK(route->radar_times_us.size() > 20);
   CHECK_FALSE(MakeSyntheticRoute(SyntheticRouteConfig{}).ok());
+
+  // A window of it: only frames between 20 and 50 m of path.
+  auto crop = CropRoute(*route, 20.0, 30.0);
+  REQUIRE(crop.ok());
+  REQUIRE(crop->lidar_times_us.size() > 3);
+  const auto p0 = crop->trajectory.LidarStateAt(crop->lidar_times_us.front()).T_enu_sensor.Translation();
+  const auto p1 = crop->trajectory.LidarStateAt(crop->lidar_times_us.back()).T_enu_sensor.Translation();
+  CHECK((p1 - p0).norm() == doctest::Approx(30.0).epsilon(0.1));
+  CHECK(crop->radar_times_us.size() < route->radar_times_us.size());
+  CHECK_FALSE(CropRoute(*route, 1e5, 10).ok());
 }
 
 }  // namespace
