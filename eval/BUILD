@@ -143,3 +143,55 @@ cc_test(
     srcs = ["odometry_report_test.cc"],
     deps = [":odometry_report", "//third_party:doctest_main"],
 )
+
+# The devkit's localization submission (t_test t_ref, 3x4 of T_s1_s2 [, 6x6 information]).
+cc_library(
+    name = "localization_file",
+    srcs = ["localization_file.cc"],
+    hdrs = ["localization_file.h"],
+    deps = [
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "//core/geometry",
+        "//eval/internal:text_fields",
+        "@eigen",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "localization_file_test",
+    size = "small",
+    srcs = ["localization_file_test.cc"],
+    deps = [":localization_file", "//third_party:doctest_main"],
+)
+
+# RMSE of lateral/longitudinal/vertical/roll/pitch/heading error in the applanix frame.
+cc_library(
+    name = "localization_metric",
+    srcs = ["localization_metric.cc"],
+    hdrs = ["localization_metric.h"],
+    deps = [
+        ":localization_file",
+        "//core/base:result",
+        "//core/geometry",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:pose_csv",
+        "//sensors/boreas:types",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "localization_metric_test",
+    size = "small",
+    srcs = ["localization_metric_test.cc"],
+    deps = [
+        ":localization_file",
+        ":localization_metric",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:pose_csv",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
