@@ -39,6 +39,7 @@ cc_binary(
         "//core/base:atomic_file",
         "//core/cloud:voxel_hash_map",
         "//core/estimation:icp",
+        "//eval:localization_report",
         "//eval:odometry_benchmark",
         "//eval:odometry_file",
         "//eval:odometry_report",

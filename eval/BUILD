@@ -195,3 +195,21 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_library(
+    name = "localization_report",
+    srcs = ["localization_report.cc"],
+    hdrs = ["localization_report.h"],
+    deps = [
+        ":localization_metric",
+        ":odometry_report",
+        "@fmt",
+    ],
+)
+
+cc_test(
+    name = "localization_report_test",
+    size = "small",
+    srcs = ["localization_report_test.cc"],
+    deps = [":localization_report", "//third_party:doctest_main"],
+)
