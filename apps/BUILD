@@ -31,6 +31,7 @@ cc_binary(
         "main.cc",
         "odometry_command.cc",
         "register_command.cc",
+        "sim_command.cc",
     ],
     deps = [
         ":cli_args",
@@ -44,6 +45,10 @@ cc_binary(
         "//eval:odometry_file",
         "//eval:odometry_report",
         "//sensors/sequence:boreas_folder",
+        "//sensors/sequence:write_sequence",
+        "//sim/route",
+        "//sim/sequence",
+        "//sim/weather",
         "@fmt",
         "@open3d",
     ],

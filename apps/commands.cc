@@ -8,11 +8,11 @@ namespace whiteout::apps {
 int RunOdometryCommand(int argc, char** argv);
 int RunEvalCommand(int argc, char** argv);
 int RunRegisterCommand(int argc, char** argv);
+int RunSimCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
-      {"sim", "write a simulated Boreas sequence along a real or synthetic route", nullptr,
-       "the simulator (sim/)"},
+      {"sim", "write a simulated Boreas sequence along a real or synthetic route", RunSimCommand},
       {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", RunOdometryCommand},
       {"register", "point-to-plane registration of two PLY clouds", RunRegisterCommand},
       {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,

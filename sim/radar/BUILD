@@ -57,3 +57,18 @@ cc_binary(
         "//sim/world",
     ],
 )
+
+cc_test(
+    name = "radar_realism_test",
+    srcs = ["radar_realism_test.cc"],
+    deps = [
+        ":radar",
+        ":world_scene",
+        "//sensors/radar",
+        "//sim/route",
+        "//sim/world",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+        "@opencv",
+    ],
+)

@@ -1,0 +1,172 @@
+// whiteout sim --route <gt folder | synthetic> --out DIR [--start-m M] [--length-m L]
+//              [--weather clear|snow:<mm/h>|rain:<mm/h>|fog:<alpha>]
+//              [--block-lidar <from_deg>:<width_deg>] [--season summer|winter] [--seed N]
+//              [--world-seed N] [--change-seed N] [--calib DIR] [--sensors lidar,radar]
+//              [--lateral-offset-m X]
+// Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+#include <string>
+
+#include "apps/cli_args.h"
+#include "sensors/sequence/write_sequence.h"
+#include "sim/route/route.h"
+#include "sim/sequence/simulated_sequence.h"
+#include "sim/weather/weather.h"
+
+namespace whiteout::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The synthetic route: about 1.1 km of streets with two right-angle turns and a bend.
+sim::SyntheticRouteConfig SyntheticStreets(const boreas::Calibration& calib, double offset_m) {
+  sim::SyntheticRouteConfig c;
+  c.waypoints_en = {{0, 0},     {150, 0},   {220, 10},  {250, 60},  {250, 250},
+                    {230, 300}, {150, 320}, {0, 320},   {-40, 300}};
+  c.cruise_speed_mps = 10.0;
+  c.accel_mps2 = 1.5;
+  c.lateral_offset_m = offset_m;
+  c.calibration = calib;
+  return c;
+}
+
+// The calibration folder: --calib, else beside the ground truth (../shared/data layout),
+// else ../shared/data/boreas-calib from the working directory.
+fs::path DefaultCalib(const std::string& route) {
+  if (route != "synthetic") {
+    const fs::path beside = fs::path(route).lexically_normal().parent_path().parent_path() / "boreas-calib";
+    if (fs::exists(beside / "T_radar_lidar.txt")) return beside;
+  }
+  return fs::path("../shared/data/boreas-calib");
+}
+
+void ProgressBar(size_t done, size_t total, std::chrono::steady_clock::time_point t0) {
+  const int width = 40;
+  const double f = total ? double(done) / total : 1.0;
+  const int fill = int(f * width);
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double eta = done ? el / done * (total - done) : 0.0;
+  fmt::print(stderr, "\rsim [{}{}] {}/{} frames, {:.0f} s elapsed, ~{:.0f} s left ",
+             std::string(fill, '#'), std::string(width - fill, '.'), done, total, el, eta);
+}
+
+}  // namespace
+
+int RunSimCommand(int argc, char** argv) {
+  const std::vector<OptionSpec> specs = {
+      {"route", true, true, "ground-truth folder of a real drive (applanix/*_poses.csv) or 'synthetic'"},
+      {"out", true, true, "output root; the sequence is written to OUT/<sequence name>"},
+      {"start-m", true, false, "window start along the path, metres (default 0)"},
+      {"length-m", true, false, "window length, metres (default 200)"},
+      {"weather", true, false, "clear | snow:<mm/h> | rain:<mm/h> | fog:<alpha 1/m> (default clear)"},
+      {"block-lidar", true, false, "<from_deg>:<width_deg> lidar window blockage (default none)"},
+      {"season", true, false, "summer | winter (default summer)"},
+      {"seed", true, false, "sensor noise seed (default 1)"},
+      {"world-seed", true, false, "layout seed of the surroundings (default 1)"},
+      {"change-seed", true, false, "0: same layout; else parked cars moved etc. (default 0)"},
+      {"calib", true, false, "folder with T_applanix_lidar.txt and T_radar_lidar.txt"},
+      {"sensors", true, false, "lidar,radar | lidar | radar (default lidar,radar)"},
+      {"lateral-offset-m", true, false, "synthetic route only: drive this far right of the path"},
+  };
+  auto args = CliArgs::Parse(argc, argv, specs);
+  if (!args.ok()) {
+    fmt::print(stderr, "sim: {}\n{}", args.error().message, CliArgs::Usage("sim", specs));
+    return 2;
+  }
+  if (args->help_requested()) {
+    fmt::print("{}", CliArgs::Usage("sim", specs));
+    return 0;
+  }
+  auto fail = [](const std::string& msg, int code) {
+    fmt::print(stderr, "sim: {}\n", msg);
+    return code;
+  };
+
+  const std::string route_arg = *args->Get("route");
+  auto start_m = args->GetDouble("start-m", 0.0);
+  if (!start_m) return fail(start_m.error().message, 2);
+  auto length_m = args->GetDouble("length-m", 200.0);
+  if (!length_m) return fail(length_m.error().message, 2);
+  if (*start_m < 0) return fail("--start-m must be >= 0, not " + fmt::format("{}", *start_m), 2);
+  if (*length_m <= 0) return fail("--length-m must be > 0, not " + fmt::format("{}", *length_m), 2);
+  auto offset_m = args->GetDouble("lateral-offset-m", 0.0);
+  if (!offset_m) return fail(offset_m.error().message, 2);
+  if (args->Has("lateral-offset-m") && route_arg != "synthetic")
+    return fail("--lateral-offset-m applies to --route synthetic only", 2);
+
+  sim::SimulationOptions options;
+  auto weather = sim::ParseWeather(args->GetOr("weather", "clear"));
+  if (!weather) return fail("--weather: " + weather.error().message, 2);
+  options.weather = *weather;
+  if (auto b = args->Get("block-lidar")) {
+    auto sector = sim::ParseBlockedSector(*b);
+    if (!sector) return fail("--block-lidar: " + sector.error().message, 2);
+    options.weather.blocked_from_deg = sector->from_deg;
+    options.weather.blocked_width_deg = sector->width_deg;
+  }
+  const std::string season = args->GetOr("season", "summer");
+  if (season == "summer") options.season = sim::Season::kSummer;
+  else if (season == "winter") options.season = sim::Season::kWinter;
+  else return fail("--season must be summer or winter, not '" + season + "'", 2);
+  for (auto [name, dst] : {std::pair{"seed", &options.seed}, std::pair{"world-seed", &options.world_seed},
+                           std::pair{"change-seed", &options.change_seed}}) {
+    auto v = args->GetInt(name, name == std::string("change-seed") ? 0 : 1);
+    if (!v) return fail(v.error().message, 2);
+    if (*v < 0) return fail(fmt::format("--{} must be >= 0, not {}", name, *v), 2);
+    *dst = uint64_t(*v);
+  }
+  const std::string which = args->GetOr("sensors", "lidar,radar");
+  if (which == "lidar,radar" || which == "radar,lidar") {
+  } else if (which == "lidar") {
+    options.with_radar = false;
+  } else if (which == "radar") {
+    options.with_lidar = false;
+  } else {
+    return fail("--sensors must be lidar,radar | lidar | radar, not '" + which + "'", 2);
+  }
+
+  const fs::path calib_dir = args->Has("calib") ? fs::path(*args->Get("calib")) : DefaultCalib(route_arg);
+  Result<sim::Route> route = Error{""};
+  if (route_arg == "synthetic") {
+    auto calib = sim::LoadBoreasCalibration(calib_dir);
+    if (!calib) return fail(calib.error().message + " (give --calib DIR)", 1);
+    auto full = sim::MakeSyntheticRoute(SyntheticStreets(*calib, *offset_m));
+    if (!full) return fail(full.error().message, 1);
+    route = sim::CropRoute(*full, *start_m, *length_m);
+  } else {
+    if (!fs::is_directory(route_arg))
+      return fail("--route: '" + route_arg + "' is neither a folder nor 'synthetic'", 2);
+    route = sim::LoadBoreasRoute(route_arg, calib_dir, *start_m, *length_m);
+  }
+  if (!route) return fail(route.error().message, 1);
+
+  const fs::path out_root = *args->Get("out");
+  const std::string name = route->name;
+  const fs::path out_dir = out_root / name;
+  std::error_code ec;
+  if (fs::exists(out_dir, ec) && !fs::is_empty(out_dir, ec))
+    return fail(out_dir.string() + " already exists and is not empty", 1);
+  fs::create_directories(out_root, ec);
+  if (ec) return fail("cannot create " + out_root.string() + ": " + ec.message(), 1);
+
+  fmt::print(stderr, "sim: {} from {:.0f} m, {:.0f} m: {} lidar + {} radar frames, {}, {}\n",
+             route_arg == "synthetic" ? "synthetic route" : name, *start_m, *length_m,
+             options.with_lidar ? route->lidar_times_us.size() : 0,
+             options.with_radar ? route->radar_times_us.size() : 0, sim::Describe(options.weather),
+             season);
+  auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
+  if (!seq) return fail(seq.error().message, 1);
+  const auto t0 = std::chrono::steady_clock::now();
+  const Status written = sensors::WriteSequence(
+      **seq, out_dir, [&](size_t done, size_t total) { ProgressBar(done, total, t0); });
+  fmt::print(stderr, "\n");
+  if (!written) return fail(written.error().message, 1);
+  fmt::print("{}\n", out_dir.string());
+  return 0;
+}
+
+}  // namespace whiteout::apps

@@ -1,0 +1,32 @@
+load("@rules_cc//cc:defs.bzl", "cc_library", "cc_test")
+
+package(default_visibility = ["//visibility:public"])
+
+# A Sequence whose frames are simulated on demand (lidar + radar along a route).
+cc_library(
+    name = "sequence",
+    srcs = ["simulated_sequence.cc"],
+    hdrs = ["simulated_sequence.h"],
+    deps = [
+        "//core/base:result",
+        "//sensors/sequence",
+        "//sim/lidar",
+        "//sim/radar",
+        "//sim/radar:world_scene",
+        "//sim/route",
+        "//sim/weather",
+        "//sim/world",
+    ],
+)
+
+cc_test(
+    name = "simulated_sequence_test",
+    srcs = ["simulated_sequence_test.cc"],
+    deps = [
+        ":sequence",
+        "//sensors/sequence:boreas_folder",
+        "//sensors/sequence:write_sequence",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)

@@ -1,0 +1,110 @@
+#include "sim/sequence/simulated_sequence.h"
+
+#include <string>
+
+namespace whiteout::sim {
+
+namespace {
+
+uint64_t Mix(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ull;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
+  return x ^ (x >> 31);
+}
+
+constexpr uint64_t kLidarSalt = 0x4c494441;  // "LIDA"
+constexpr uint64_t kRadarSalt = 0x52414441;  // "RADA"
+
+}  // namespace
+
+Result<std::unique_ptr<SimulatedSequence>> SimulatedSequence::Create(
+    Route route, const SimulationOptions& options) {
+  if (route.centerline_enu.size() < 2)
+    return Error{"simulated sequence " + route.name + ": route has no centerline"};
+  std::unique_ptr<SimulatedSequence> seq(new SimulatedSequence());
+  seq->options_ = options;
+  seq->route_ = std::move(route);
+  const Route& r = seq->route_;
+
+  WorldConfig wc;
+  wc.centerline_enu = r.centerline_enu;
+  wc.origin_enu = r.centerline_enu.front();
+  wc.seed = options.world_seed;
+  wc.season = options.season;
+  wc.change_seed = options.change_seed;
+  auto world = World::Build(wc);
+  if (!world) return Error{"simulated sequence " + r.name + ": " + world.error().message};
+  seq->world_ = std::move(*world);
+
+  if (options.with_lidar) {
+    LidarConfig lc = options.lidar;
+    lc.weather = options.weather;
+    seq->lidar_ = std::make_unique<LidarSimulator>(*seq->world_, lc);
+    seq->lidar_times_ = r.lidar_times_us;
+    for (int64_t t : seq->lidar_times_)
+      seq->lidar_gt_.push_back(r.trajectory.RecordAt(t, geometry::SE3()));
+  }
+  if (options.with_radar) {
+    auto radar = RadarSimulator::Create(options.radar);
+    if (!radar) return Error{"simulated sequence " + r.name + ": " + radar.error().message};
+    if (options.radar.num_azimuths != kRadarAzimuths || options.radar.sweep_us != kRadarSweepUs)
+      return Error{"simulated sequence " + r.name +
+                   ": the route's radar frames assume 400 azimuths at 4 Hz"};
+    seq->radar_ = std::make_unique<RadarSimulator>(std::move(*radar));
+    seq->radar_scene_ = std::make_unique<WorldRadarScene>(*seq->world_);
+    seq->radar_weather_ = RadarWeatherFor(options.weather.rain_mm_h, options.weather.snow_mm_h,
+                                          options.weather.fog_alpha, options.wet_snow);
+    seq->radar_times_ = r.radar_times_us;
+    const geometry::SE3 T_lidar_radar = r.T_lidar_radar();
+    for (int64_t t : seq->radar_times_) seq->radar_gt_.push_back(r.trajectory.RecordAt(t, T_lidar_radar));
+  }
+  return seq;
+}
+
+geometry::SE3 SimulatedSequence::T_local_enu() const {
+  return geometry::SE3(geometry::SO3(), -world_->origin_enu());
+}
+
+uint64_t SimulatedSequence::FrameSeed(uint64_t salt, int64_t stamp_us) const {
+  return Mix(options_.seed ^ Mix(salt ^ Mix(uint64_t(stamp_us))));
+}
+
+std::span<const int64_t> SimulatedSequence::FrameTimes(sensors::Sensor sensor) const {
+  return sensor == sensors::Sensor::kLidar ? std::span<const int64_t>(lidar_times_)
+                                           : std::span<const int64_t>(radar_times_);
+}
+
+std::span<const boreas::PoseRecord> SimulatedSequence::GroundTruth(sensors::Sensor sensor) const {
+  return sensor == sensors::Sensor::kLidar ? std::span<const boreas::PoseRecord>(lidar_gt_)
+                                           : std::span<const boreas::PoseRecord>(radar_gt_);
+}
+
+Result<boreas::LidarScan> SimulatedSequence::Lidar(size_t index) const {
+  if (index >= lidar_times_.size())
+    return Error{Name() + ": lidar frame " + std::to_string(index) + " out of range (" +
+                 std::to_string(lidar_times_.size()) + " frames)"};
+  const int64_t stamp = lidar_times_[index];
+  const geometry::SE3 T_local_enu = this->T_local_enu();
+  LidarPoseAt pose = [&](double t_s) {
+    const int64_t t_us = int64_t(std::llround(t_s * 1e6));
+    return T_local_enu * route_.trajectory.LidarStateAt(t_us).T_enu_sensor;
+  };
+  return lidar_->Sweep(stamp, pose, FrameSeed(kLidarSalt, stamp));
+}
+
+Result<boreas::RadarScan> SimulatedSequence::Radar(size_t index) const {
+  if (index >= radar_times_.size())
+    return Error{Name() + ": radar frame " + std::to_string(index) + " out of range (" +
+                 std::to_string(radar_times_.size()) + " frames)"};
+  const int64_t stamp = radar_times_[index];
+  const geometry::SE3 T_local_enu = this->T_local_enu();
+  const geometry::SE3 T_lidar_radar = route_.T_lidar_radar();
+  RadarMotionFn motion = [&](int64_t t_us) {
+    const SensorState s = route_.trajectory.StateAt(t_us, T_lidar_radar);
+    return RadarMotion{T_local_enu * s.T_enu_sensor, s.velocity_enu};
+  };
+  return radar_->Simulate(*radar_scene_, motion, stamp, FrameSeed(kRadarSalt, stamp), radar_weather_);
+}
+
+}  // namespace whiteout::sim

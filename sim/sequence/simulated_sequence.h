@@ -1,0 +1,70 @@
+// A simulated Boreas sequence: lidar and radar frames rendered on demand along a route
+// through a procedural World under a Weather, with the real Boreas extrinsics and the
+// exact render poses as ground truth. The pipeline reads it like a real folder, and
+// WriteSequence turns it into one.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "core/base/result.h"
+#include "sensors/sequence/sequence.h"
+#include "sim/lidar/lidar_simulator.h"
+#include "sim/radar/radar_simulator.h"
+#include "sim/radar/world_radar_scene.h"
+#include "sim/route/route.h"
+#include "sim/weather/weather.h"
+#include "sim/world/world.h"
+
+namespace whiteout::sim {
+
+struct SimulationOptions {
+  Weather weather;                  // both sensors; the blocked sector is lidar-only
+  Season season = Season::kSummer;
+  uint64_t seed = 1;                // sensor noise, speckle, particles
+  uint64_t world_seed = 1;          // permanent layout of the route's surroundings
+  uint64_t change_seed = 0;         // 0: layout as world_seed; else cars moved etc.
+  bool wet_snow = false;            // snow near 0 C: stronger radar clutter and attenuation
+  RadarConfig radar = RadarConfig::BoreasCir304();
+  LidarConfig lidar;                // its weather is replaced by `weather`
+  bool with_lidar = true;
+  bool with_radar = true;
+};
+
+class SimulatedSequence final : public sensors::Sequence {
+ public:
+  static Result<std::unique_ptr<SimulatedSequence>> Create(Route route,
+                                                           const SimulationOptions& options);
+
+  std::string Name() const override { return route_.name; }
+  const boreas::Calibration& Calibration() const override { return route_.calibration; }
+  std::span<const int64_t> FrameTimes(sensors::Sensor sensor) const override;
+  Result<boreas::LidarScan> Lidar(size_t index) const override;
+  Result<boreas::RadarScan> Radar(size_t index) const override;
+  std::span<const boreas::PoseRecord> GroundTruth(sensors::Sensor sensor) const override;
+
+  const Route& route() const { return route_; }
+  const World& world() const { return *world_; }
+  const SimulationOptions& options() const { return options_; }
+  // T_local_enu: the World's float frame relative to ENU.
+  geometry::SE3 T_local_enu() const;
+
+ private:
+  SimulatedSequence() = default;
+  uint64_t FrameSeed(uint64_t salt, int64_t stamp_us) const;
+
+  Route route_;
+  SimulationOptions options_;
+  std::unique_ptr<World> world_;
+  std::unique_ptr<LidarSimulator> lidar_;
+  std::unique_ptr<RadarSimulator> radar_;
+  std::unique_ptr<WorldRadarScene> radar_scene_;
+  RadarWeather radar_weather_;
+  std::vector<int64_t> lidar_times_, radar_times_;
+  std::vector<boreas::PoseRecord> lidar_gt_, radar_gt_;
+};
+
+}  // namespace whiteout::sim

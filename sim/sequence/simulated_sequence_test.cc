@@ -1,0 +1,173 @@
+#include "sim/sequence/simulated_sequence.h"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+
+#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/write_sequence.h"
+#include "tests/support/shared_data.h"
+
+namespace whiteout::sim {
+namespace {
+
+namespace fs = std::filesystem;
+using sensors::Sensor;
+
+Route ShortRoute() {
+  auto calib = LoadBoreasCalibration(testing::SharedDataPath("boreas-calib"));
+  REQUIRE(calib.ok());
+  SyntheticRouteConfig rc;
+  rc.waypoints_en = {{0, 0}, {12, 0}, {24, 2}};
+  rc.cruise_speed_mps = 8;
+  rc.accel_mps2 = 4;
+  rc.calibration = *calib;
+  auto route = MakeSyntheticRoute(rc);
+  REQUIRE_MESSAGE(route.ok(), route.error().message);
+  // Keep the test quick: three lidar and two radar frames.
+  route->lidar_times_us.resize(3);
+  route->radar_times_us.resize(2);
+  return std::move(*route);
+}
+
+SimulationOptions SmallOptions(uint64_t seed) {
+  SimulationOptions o;
+  o.seed = seed;
+  o.lidar.firings_per_revolution = 600;  // 0.6 deg steps: a third of the rays
+  o.radar.num_bins = 1680;               // 100 m
+  return o;
+}
+
+fs::path TempDir(const std::string& name) {
+  const char* tmp = std::getenv("TEST_TMPDIR");
+  return fs::path(tmp ? tmp : "/tmp") / name;
+}
+
+TEST_CASE("identical seeds give identical frames; another seed other noise") {
+  auto a = SimulatedSequence::Create(ShortRoute(), SmallOptions(5));
+  auto b = SimulatedSequence::Create(ShortRoute(), SmallOptions(5));
+  auto c = SimulatedSequence::Create(ShortRoute(), SmallOptions(6));
+  REQUIRE_MESSAGE(a.ok(), a.error().message);
+  REQUIRE(b.ok());
+  REQUIRE(c.ok());
+  auto la = (*a)->Lidar(1), lb = (*b)->Lidar(1), lc = (*c)->Lidar(1);
+  REQUIRE(la.ok());
+  REQUIRE(la->points.size() > 1000);
+  REQUIRE(la->points.size() == lb->points.size());
+  bool same = true;
+  for (size_t i = 0; i < la->points.size(); ++i)
+    same = same && la->points[i].x == lb->points[i].x && la->points[i].intensity == lb->points[i].intensity;
+  CHECK(same);
+  bool all_same_c = la->points.size() == lc->points.size();
+  for (size_t i = 0; all_same_c && i < la->points.size(); ++i)
+    all_same_c = la->points[i].x == lc->points[i].x;
+  CHECK_FALSE(all_same_c);
+  auto ra = (*a)->Radar(0), rb = (*b)->Radar(0), rc = (*c)->Radar(0);
+  REQUIRE(ra.ok());
+  CHECK(ra->power == rb->power);
+  CHECK(ra->power != rc->power);
+  // Frames differ from one another (noise streams are per frame).
+  auto ra1 = (*a)->Radar(1);
+  CHECK(ra1->power != ra->power);
+  CHECK_FALSE((*a)->Lidar(99).ok());
+  CHECK_FALSE((*a)->Radar(99).ok());
+}
+
+TEST_CASE("ground truth is exactly the pose each frame was rendered with") {
+  auto seq = SimulatedSequence::Create(ShortRoute(), SmallOptions(3));
+  REQUIRE(seq.ok());
+  const SimulatedSequence& s = **seq;
+  const Route& r = s.route();
+  REQUIRE(s.GroundTruth(Sensor::kLidar).size() == s.FrameTimes(Sensor::kLidar).size());
+  REQUIRE(s.GroundTruth(Sensor::kRadar).size() == s.FrameTimes(Sensor::kRadar).size());
+  for (size_t i = 0; i < s.FrameTimes(Sensor::kLidar).size(); ++i) {
+    const auto& gt = s.GroundTruth(Sensor::kLidar)[i];
+    CHECK(gt.t_us == s.FrameTimes(Sensor::kLidar)[i]);
+    const SensorState st = r.trajectory.LidarStateAt(gt.t_us);
+    CHECK((gt.T_enu_sensor.Matrix() - st.T_enu_sensor.Matrix()).norm() < 1e-9);
+  }
+  for (size_t i = 0; i < s.FrameTimes(Sensor::kRadar).size(); ++i) {
+    const auto& gt = s.GroundTruth(Sensor::kRadar)[i];
+    const SensorState st = r.trajectory.StateAt(gt.t_us, r.T_lidar_radar());
+    CHECK((gt.T_enu_sensor.Matrix() - st.T_enu_sensor.Matrix()).norm() < 1e-9);
+    CHECK((gt.velocity_enu - st.velocity_enu).norm() < 1e-9);
+    auto scan = s.Radar(i);
+    REQUIRE(scan.ok());
+    CHECK(scan->stamp_us == gt.t_us);
+    CHECK(scan->azimuth_times_us[199] == gt.t_us);
+  }
+  // The rendered points agree with that pose: lidar points fired near the sweep middle,
+  // moved to the local frame with the ground-truth pose, lie on the World's ground.
+  auto scan = s.Lidar(1);
+  REQUIRE(scan.ok());
+  const geometry::SE3 T_local_lidar = s.T_local_enu() * s.GroundTruth(Sensor::kLidar)[1].T_enu_sensor;
+  int n = 0, on_ground = 0;
+  for (const auto& p : scan->points) {
+    if (std::abs(p.t) > 0.004 || p.z > -1.0) continue;  // near mid-sweep, pointing down
+    const Eigen::Vector3d q = T_local_lidar * Eigen::Vector3d(p.x, p.y, p.z);
+    if (Eigen::Vector2d(p.x, p.y).norm() > 12) continue;
+    ++n;
+    if (std::abs(q.z() - s.world().GroundZ(q.x(), q.y())) < 0.15) ++on_ground;
+  }
+  REQUIRE(n > 20);
+  CHECK(on_ground > 0.8 * n);
+}
+
+TEST_CASE("written to disk and read back it is the same sequence; the folder passes the readers") {
+  auto seq = SimulatedSequence::Create(ShortRoute(), SmallOptions(9));
+  REQUIRE(seq.ok());
+  const SimulatedSequence& s = **seq;
+  const fs::path out = TempDir("sim_seq_roundtrip") / s.Name();
+  fs::remove_all(out.parent_path());
+  fs::create_directories(out.parent_path());
+  size_t calls = 0;
+  Status st = sensors::WriteSequence(s, out, [&](size_t, size_t) { ++calls; });
+  REQUIRE_MESSAGE(st.ok(), st.error().message);
+  CHECK(calls == 5);
+  CHECK(fs::exists(out / "applanix/lidar_poses.csv"));
+  CHECK(fs::exists(out / "applanix/radar_poses.csv"));
+  CHECK(fs::exists(out / "calib/T_radar_lidar.txt"));
+  auto folder = sensors::BoreasFolder::Open(out);
+  REQUIRE_MESSAGE(folder.ok(), folder.error().message);
+  const auto& f = **folder;
+  CHECK(f.Name() == s.Name());
+  for (Sensor sensor : {Sensor::kLidar, Sensor::kRadar}) {
+    REQUIRE(f.FrameTimes(sensor).size() == s.FrameTimes(sensor).size());
+    for (size_t i = 0; i < s.FrameTimes(sensor).size(); ++i) {
+      CHECK(f.FrameTimes(sensor)[i] == s.FrameTimes(sensor)[i]);
+      const auto& a = f.GroundTruth(sensor)[i];
+      const auto& b = s.GroundTruth(sensor)[i];
+      CHECK(a.t_us == b.t_us);
+      CHECK((a.T_enu_sensor.Matrix() - b.T_enu_sensor.Matrix()).norm() < 1e-9);
+      CHECK((a.velocity_enu - b.velocity_enu).norm() < 1e-12);
+    }
+  }
+  CHECK((f.Calibration().T_radar_lidar.Matrix() - s.Calibration().T_radar_lidar.Matrix()).norm() < 1e-9);
+  CHECK((f.Calibration().T_applanix_lidar.Matrix() - s.Calibration().T_applanix_lidar.Matrix()).norm() < 1e-9);
+  for (size_t i = 0; i < s.FrameTimes(Sensor::kRadar).size(); ++i) {
+    auto a = f.Radar(i);
+    auto b = s.Radar(i);
+    REQUIRE_MESSAGE(a.ok(), a.error().message);
+    CHECK(a->power == b->power);
+    CHECK(a->azimuth_times_us == b->azimuth_times_us);
+    CHECK(a->encoder == b->encoder);
+    CHECK(a->resolution_m == doctest::Approx(b->resolution_m));
+  }
+  for (size_t i = 0; i < s.FrameTimes(Sensor::kLidar).size(); ++i) {
+    auto a = f.Lidar(i);
+    auto b = s.Lidar(i);
+    REQUIRE(a.ok());
+    REQUIRE(a->points.size() == b->points.size());
+    bool same = true;
+    for (size_t k = 0; k < a->points.size(); ++k)
+      same = same && a->points[k].x == b->points[k].x && a->points[k].y == b->points[k].y &&
+             a->points[k].z == b->points[k].z && a->points[k].t == b->points[k].t &&
+             a->points[k].laser_id == b->points[k].laser_id;
+    CHECK(same);
+  }
+}
+
+}  // namespace
+}  // namespace whiteout::sim
