@@ -34,3 +34,16 @@ cc_binary(
         "//sim/world",
     ],
 )
+
+# Debugging view: bird's-eye and range images of one simulated sweep.
+cc_binary(
+    name = "render_sweep",
+    srcs = ["render_sweep.cc"],
+    deps = [
+        ":lidar",
+        "//sensors/boreas:pose_csv",
+        "//sim/weather",
+        "//sim/world",
+        "@opencv",
+    ],
+)

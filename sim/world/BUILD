@@ -43,3 +43,12 @@ cc_binary(
         "//sensors/boreas:pose_csv",
     ],
 )
+
+cc_test(
+    name = "world_test",
+    srcs = ["world_test.cc"],
+    deps = [
+        ":world",
+        "//third_party:doctest_main",
+    ],
+)

@@ -1,0 +1,216 @@
+#include "sim/world/world.h"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include "sim/world/materials.h"
+
+namespace whiteout::sim {
+namespace {
+
+// 300 m straight along +x climbing 2 %, then a 90 deg left arc of radius 150 m.
+std::vector<Eigen::Vector3d> TestRoute() {
+  std::vector<Eigen::Vector3d> pts;
+  const Eigen::Vector3d offset(500000.0, 4800000.0, 100.0);  // ENU-like magnitudes
+  for (int i = 0; i <= 300; ++i) pts.push_back(offset + Eigen::Vector3d(i, 0, 2.0 + 0.02 * i));
+  for (int i = 1; i <= 120; ++i) {
+    const double a = (M_PI / 2) * i / 120.0;
+    pts.push_back(offset + Eigen::Vector3d(300 + 150 * std::sin(a), 150 - 150 * std::cos(a), 2.0 + 6.0));
+  }
+  return pts;
+}
+
+WorldConfig TestConfig() {
+  WorldConfig c;
+  c.centerline_enu = TestRoute();
+  c.origin_enu = c.centerline_enu.front() - Eigen::Vector3d(0, 0, 2.0);
+  c.seed = 7;
+  return c;
+}
+
+std::unique_ptr<World> BuildOrDie(const WorldConfig& c) {
+  auto w = World::Build(c);
+  REQUIRE_MESSAGE(w.ok(), (w.ok() ? "" : w.error().message));
+  return std::move(w).value();
+}
+
+std::vector<const WorldObject*> OfKind(const World& w, ObjectKind kind) {
+  std::vector<const WorldObject*> out;
+  for (const auto& o : w.objects()) {
+    if (o.kind == kind) out.push_back(&o);
+  }
+  return out;
+}
+
+// Fraction of `a`'s objects with an object in `b` centred within tol_m.
+double MatchedFraction(const std::vector<const WorldObject*>& a,
+                       const std::vector<const WorldObject*>& b, double tol_m) {
+  if (a.empty()) return 1.0;
+  int matched = 0;
+  for (const auto* x : a) {
+    for (const auto* y : b) {
+      if ((x->center_local - y->center_local).norm() < tol_m) {
+        ++matched;
+        break;
+      }
+    }
+  }
+  return double(matched) / a.size();
+}
+
+TEST_CASE("Build rejects unusable routes") {
+  WorldConfig c;
+  CHECK_FALSE(World::Build(c).ok());
+  c.centerline_enu = {Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(1, 2, 3)};
+  auto w = World::Build(c);
+  REQUIRE_FALSE(w.ok());
+  CHECK(w.error().message.find("sim/world") == 0);
+}
+
+TEST_CASE("road follows the route's altitude; curbs and sidewalks beside it") {
+  const WorldConfig c = TestConfig();
+  const auto w = BuildOrDie(c);
+  CHECK(w->num_triangles() > 10000);
+  for (int x : {20, 100, 150, 250}) {
+    const Eigen::Vector3d p = c.centerline_enu[static_cast<size_t>(x)] - c.origin_enu;
+    const double road = p.z() - c.sensor_height_m;
+    CHECK(std::abs(w->GroundZ(p.x(), p.y()) - road) < 0.02);
+    // Looking straight down from the sensor: the road at the sensor height.
+    auto hit = w->FirstHit(p.cast<float>(), Eigen::Vector3f(0, 0, -1), 0.1f, 10.f);
+    REQUIRE(hit.has_value());
+    CHECK(hit->range_m == doctest::Approx(c.sensor_height_m).epsilon(0.01));
+    CHECK(hit->cos_incidence == doctest::Approx(1.0).epsilon(0.01));
+    CHECK((hit->material_id == kMatAsphalt || hit->material_id == kMatLanePaint));
+    CHECK(w->objects()[hit->geometry_id].kind == ObjectKind::kGround);
+    // Sidewalk (right, y = -5.5) is a curb height above the road.
+    CHECK(std::abs(w->GroundZ(p.x(), p.y() - 5.5) - (road + 0.12)) < 0.02);
+  }
+}
+
+TEST_CASE("identical config gives an identical world; another seed another layout") {
+  const WorldConfig c = TestConfig();
+  const auto a = BuildOrDie(c);
+  const auto b = BuildOrDie(c);
+  REQUIRE(a->objects().size() == b->objects().size());
+  CHECK(a->num_triangles() == b->num_triangles());
+  for (size_t i = 0; i < a->objects().size(); ++i) {
+    CHECK(a->objects()[i].center_local == b->objects()[i].center_local);
+  }
+  const Eigen::Vector3f o(150, 0, 2);
+  for (int i = 0; i < 360; ++i) {
+    const float az = i * float(M_PI) / 180.f;
+    const Eigen::Vector3f d(std::cos(az), std::sin(az), -0.02f);
+    auto ha = a->FirstHit(o, d.normalized(), 0.5f, 300.f);
+    auto hb = b->FirstHit(o, d.normalized(), 0.5f, 300.f);
+    REQUIRE(ha.has_value() == hb.has_value());
+    if (ha) CHECK(ha->range_m == hb->range_m);
+  }
+  WorldConfig c2 = c;
+  c2.seed = 8;
+  const auto d = BuildOrDie(c2);
+  CHECK(MatchedFraction(OfKind(*a, ObjectKind::kBuilding), OfKind(*d, ObjectKind::kBuilding), 1.0) < 0.3);
+}
+
+TEST_CASE("the scene has every kind of object, off the road and inside the corridor") {
+  const WorldConfig c = TestConfig();
+  const auto w = BuildOrDie(c);
+  std::map<ObjectKind, int> count;
+  for (const auto& o : w->objects()) ++count[o.kind];
+  for (ObjectKind k : {ObjectKind::kBuilding, ObjectKind::kTreeTrunk, ObjectKind::kTreeCrown,
+                       ObjectKind::kPole, ObjectKind::kSign, ObjectKind::kParkedCar}) {
+    CHECK_MESSAGE(count[k] > 0, "kind " << static_cast<int>(k));
+  }
+  CHECK(count[ObjectKind::kFence] + count[ObjectKind::kHedge] > 0);
+  CHECK(count[ObjectKind::kSnowbank] == 0);
+  CHECK(count[ObjectKind::kStructure] == 0);
+  std::vector<Eigen::Vector2f> route;
+  for (const auto& p : c.centerline_enu) route.push_back((p - c.origin_enu).head<2>().cast<float>());
+  for (const auto& o : w->objects()) {
+    if (o.kind == ObjectKind::kGround) continue;
+    float d = 1e9f;
+    for (const auto& r : route) d = std::min(d, (o.center_local.head<2>() - r).norm());
+    CHECK(d < c.corridor_m + 10);
+    // Nothing but cars stands on the roadway (the route's lane and the lanes beside it);
+    // a light pole's box includes its arm over the parking lane.
+    if (o.kind == ObjectKind::kParkedCar) {
+      CHECK(d > 2.5f);
+    } else if (o.kind == ObjectKind::kPole) {
+      CHECK(d > 3.5f);
+    } else {
+      CHECK(d > 4.2f);
+    }
+  }
+}
+
+TEST_CASE("AllHits sees past the first surface, in increasing range") {
+  const WorldConfig c = TestConfig();
+  const auto w = BuildOrDie(c);
+  int multi = 0;
+  for (int i = 0; i < 100; ++i) {
+    const Eigen::Vector3f o(10.f + 2.5f * i, 0, 2.5f);
+    const Eigen::Vector3f d(0, i % 2 ? 1.f : -1.f, 0);
+    std::array<SurfaceHit, 8> hits;
+    const int n = w->AllHits(o, d, 150.f, hits);
+    auto first = w->FirstHit(o, d, 0.f, 150.f);
+    CHECK((n > 0) == first.has_value());
+    if (n > 0) CHECK(hits[0].range_m == doctest::Approx(first->range_m));
+    for (int k = 1; k < n; ++k) CHECK(hits[static_cast<size_t>(k)].range_m > hits[static_cast<size_t>(k - 1)].range_m);
+    multi += n >= 2;
+  }
+  CHECK(multi > 20);
+}
+
+TEST_CASE("season: crowns in summer only, snowbanks and snow cover in winter") {
+  WorldConfig c = TestConfig();
+  const auto summer = BuildOrDie(c);
+  c.season = Season::kWinter;
+  const auto winter = BuildOrDie(c);
+  CHECK(OfKind(*summer, ObjectKind::kTreeCrown).size() > 5);
+  CHECK(OfKind(*winter, ObjectKind::kTreeCrown).empty());
+  CHECK(OfKind(*winter, ObjectKind::kSnowbank).size() > 2);
+  // Same permanent layout: trunks and buildings in the same places.
+  CHECK(MatchedFraction(OfKind(*summer, ObjectKind::kTreeTrunk), OfKind(*winter, ObjectKind::kTreeTrunk), 0.01) == 1.0);
+  CHECK(MatchedFraction(OfKind(*summer, ObjectKind::kBuilding), OfKind(*winter, ObjectKind::kBuilding), 0.01) == 1.0);
+  // Rays aimed at summer crowns hit foliage in summer and none in winter.
+  int foliage_summer = 0, foliage_winter = 0, aimed = 0;
+  for (const auto* crown : OfKind(*summer, ObjectKind::kTreeCrown)) {
+    const Eigen::Vector3f o(crown->center_local.x(), 0, crown->center_local.z());
+    const Eigen::Vector3f d = (crown->center_local - o).normalized();
+    ++aimed;
+    auto hs = summer->FirstHit(o, d, 0.5f, 100.f);
+    auto hw = winter->FirstHit(o, d, 0.5f, 100.f);
+    foliage_summer += hs && hs->material_id == kMatFoliage;
+    foliage_winter += hw && hw->material_id == kMatFoliage;
+  }
+  CHECK(foliage_summer > aimed / 2);
+  CHECK(foliage_winter == 0);
+  const Eigen::Vector3d p = c.centerline_enu[100] - c.origin_enu;
+  auto grass = winter->FirstHit(Eigen::Vector3f(p.x(), p.y() - 40, p.z() + 5), Eigen::Vector3f(0, 0, -1), 0.f, 50.f);
+  REQUIRE(grass.has_value());
+  CHECK(grass->material_id == kMatSnowCover);
+}
+
+TEST_CASE("change_seed moves parked cars and changes a few structures") {
+  WorldConfig c = TestConfig();
+  const auto base = BuildOrDie(c);
+  c.change_seed = 3;
+  const auto changed = BuildOrDie(c);
+  const auto cars0 = OfKind(*base, ObjectKind::kParkedCar), cars1 = OfKind(*changed, ObjectKind::kParkedCar);
+  REQUIRE(cars0.size() > 5);
+  REQUIRE(cars1.size() > 5);
+  CHECK(MatchedFraction(cars0, cars1, 0.5) < 0.5);
+  // The permanent structures mostly stay.
+  const double kept = MatchedFraction(OfKind(*base, ObjectKind::kBuilding), OfKind(*changed, ObjectKind::kBuilding), 0.01);
+  CHECK(kept >= 0.8);
+  CHECK(OfKind(*changed, ObjectKind::kStructure).size() > 0);
+  // change_seed 0 reproduces the base layout exactly.
+  c.change_seed = 0;
+  const auto again = BuildOrDie(c);
+  CHECK(MatchedFraction(cars0, OfKind(*again, ObjectKind::kParkedCar), 1e-4) == 1.0);
+}
+
+}  // namespace
+}  // namespace whiteout::sim
