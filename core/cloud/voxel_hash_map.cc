@@ -129,20 +129,42 @@ VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q,
   float best_sq = max_distance_m * max_distance_m;
   const Key k = KeyOf(q);
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
+  const float v = static_cast<float>(config_.voxel_size_m);
+  // Squared distance from q to the lower / upper face of its voxel along each axis.
+  float lo_sq[3], hi_sq[3];
+  const int32_t kk[3] = {k.x, k.y, k.z};
+  for (int a = 0; a < 3; ++a) {
+    const float lo = q[a] - static_cast<float>(kk[a]) * v;
+    lo_sq[a] = lo * lo;
+    hi_sq[a] = (v - lo) * (v - lo);
+  }
+  auto scan_voxel = [&](int32_t dx, int32_t dy, int32_t dz) {
+    const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
+    if (b < 0) return;
+    const MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+    const int32_t n = counts_[static_cast<size_t>(b)];
+    for (int32_t i = 0; i < n; ++i) {
+      const float d = (block[i].position - q).squaredNorm();
+      if (d <= best_sq) {
+        best_sq = d;
+        best.point = &block[i];
+      }
+    }
+  };
+  // The query's own voxel first; a neighbour is skipped once it cannot hold anything
+  // closer than the best so far.
+  scan_voxel(0, 0, 0);
   for (int32_t dx = -1; dx <= 1; ++dx) {
+    const float ax = dx < 0 ? lo_sq[0] : (dx > 0 ? hi_sq[0] : 0.0f);
+    if (ax > best_sq) continue;
     for (int32_t dy = -1; dy <= 1; ++dy) {
+      const float ay = ax + (dy < 0 ? lo_sq[1] : (dy > 0 ? hi_sq[1] : 0.0f));
+      if (ay > best_sq) continue;
       for (int32_t dz = -1; dz <= 1; ++dz) {
-        const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
-        if (b < 0) continue;
-        const MapPoint* block = &points_[static_cast<size_t>(b) * cap];
-        const int32_t n = counts_[static_cast<size_t>(b)];
-        for (int32_t i = 0; i < n; ++i) {
-          const float d = (block[i].position - q).squaredNorm();
-          if (d <= best_sq) {
-            best_sq = d;
-            best.point = &block[i];
-          }
-        }
+        if (dx == 0 && dy == 0 && dz == 0) continue;
+        const float az = ay + (dz < 0 ? lo_sq[2] : (dz > 0 ? hi_sq[2] : 0.0f));
+        if (az > best_sq) continue;
+        scan_voxel(dx, dy, dz);
       }
     }
   }

@@ -149,3 +149,14 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_binary(
+    name = "ct_icp_bench",
+    testonly = True,
+    srcs = ["ct_icp_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        ":ct_icp",
+        ":synthetic_scene",
+    ],
+)

@@ -28,6 +28,91 @@ struct Accumulator {
   }
 };
 
+struct GroupContext {
+  const CtIcpConfig& config;
+  const AssociationGates& gates;
+  const cloud::VoxelHashMap& map;
+  const Eigen::Matrix3d& C_rs;
+  const Matrix6d& Ad_sr;
+  double beta;
+  bool p2plane;
+  const std::vector<Eigen::Vector3d>& q_s;
+  const std::vector<Eigen::Vector3d>& q_r;
+  const std::vector<size_t>& group_start;
+  const std::vector<SE3>& T_kr;
+  const std::vector<Matrix6x12d>& dT_dx;
+  const std::vector<Vector6d>& w;
+  const std::vector<Matrix6x12d>& dw_dx;
+};
+
+// Sums the measurement terms of time groups [u_begin, u_end). Within a group the Jacobian
+// w.r.t. the state factors as J_j = B_j D_u with B_j = [de/dT(t_u)] (L = 6) or
+// [de/dT(t_u), de/dw(t_u)] (L = 12, Doppler), so B^T W B is summed per group and mapped
+// through D_u once.
+template <int L>
+void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accumulator* acc) {
+  using MatrixL = Eigen::Matrix<double, L, L>;
+  using VectorL = Eigen::Matrix<double, L, 1>;
+  using MatrixLx12 = Eigen::Matrix<double, L, 12>;
+  const float max_pair = static_cast<float>(c.gates.max_pairing_dist_m);
+  for (size_t u = u_begin; u < u_end; ++u) {
+    const SE3& T_kr = c.T_kr[u];
+    const Eigen::Matrix3d& C_kr = T_kr.Rotation().Matrix();
+    MatrixL K = MatrixL::Zero();
+    VectorL g = VectorL::Zero();
+    size_t matched = 0;
+    const bool single = c.group_start[u + 1] - c.group_start[u] == 1;
+    MatrixLx12 D;
+    D.template topRows<6>() = c.dT_dx[u];
+    if constexpr (L == 12) D.template bottomRows<6>() = c.dw_dx[u];
+    for (size_t j = c.group_start[u]; j < c.group_start[u + 1]; ++j) {
+      Eigen::Vector3d q = c.q_r[j];
+      Eigen::Matrix<double, 3, 6> ddq_dw;
+      if constexpr (L == 12) {
+        const DopplerCorrection dc = ComputeDopplerCorrection(c.q_s[j], c.Ad_sr, c.w[u], c.beta);
+        q += c.C_rs * dc.dq_s;
+        ddq_dw = dc.ddq_dw;
+      }
+      const Eigen::Vector3d p = T_kr * q;
+      const auto nn = c.map.Nearest(p.cast<float>(), max_pair);
+      if (nn.point == nullptr) continue;
+      const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+      Eigen::Matrix3d W;
+      if (c.p2plane) {
+        const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+        if (std::abs(nrm.dot(e)) > c.gates.max_planar_dist_m) continue;
+        W = static_cast<double>(nn.point->score) * nrm * nrm.transpose();
+        W.diagonal().array() += c.config.info_floor;
+      } else {
+        W = c.config.point_to_point_info * Eigen::Matrix3d::Identity();
+      }
+      const double weight = c.config.loss.Weight(std::sqrt(e.dot(W * e)));
+      if (weight <= 0.0) continue;
+      // e = p_map - T(t)^-1 q  =>  de/d(pose at t) = C_kr [I, -q^].
+      Eigen::Matrix<double, 3, L> B;
+      B.template leftCols<3>() = C_kr;
+      B.template middleCols<3>(3) = -C_kr * geometry::Hat(q);
+      if constexpr (L == 12) B.template rightCols<6>() = -(C_kr * c.C_rs) * ddq_dw;
+      if (single) {  // a lone point: mapping through D directly is cheaper
+        acc->ne.Add(B * D, e, W, weight);
+        ++acc->matched;
+        continue;
+      }
+      const Eigen::Matrix<double, L, 3> BtW = weight * (B.transpose() * W);
+      K.noalias() += BtW * B;
+      g.noalias() += BtW * e;
+      acc->ne.cost += 0.5 * weight * e.dot(W * e);
+      ++matched;
+    }
+    if (matched == 0) continue;
+    const Eigen::Matrix<double, 12, L> DtK = D.transpose() * K;
+    acc->ne.H.noalias() += DtK * D;
+    acc->ne.b.noalias() += D.transpose() * g;
+    acc->ne.num_residuals += matched;
+    acc->matched += matched;
+  }
+}
+
 std::array<bool, 12> FreeDims(bool planar) {
   std::array<bool, 12> free{};
   for (int i = 0; i < 6; ++i) {
@@ -80,22 +165,28 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
                  " s) is not before the scan stamp (t = " + std::to_string(stamp_s) + " s)"};
 
   // Points grouped by their time: every point of one azimuth (radar) or firing (lidar)
-  // shares one interpolated pose.
+  // shares one interpolated pose, and its Jacobian is applied once per group.
   const size_t n = scan.size();
-  times_s_.resize(n);
-  for (size_t j = 0; j < n; ++j) times_s_[j] = scan.points[j].dt_s;
-  std::sort(times_s_.begin(), times_s_.end());
-  times_s_.erase(std::unique(times_s_.begin(), times_s_.end()), times_s_.end());
-  const size_t num_times = times_s_.size();
+  order_.resize(n);
+  for (size_t j = 0; j < n; ++j) order_[j] = j;
+  std::stable_sort(order_.begin(), order_.end(), [&](size_t a, size_t b) {
+    return scan.points[a].dt_s < scan.points[b].dt_s;
+  });
+  q_s_.resize(n);
   q_r_.resize(n);
-  time_index_.resize(n);
-  for (size_t j = 0; j < n; ++j) {
-    const cloud::CloudPoint& p = scan.points[j];
-    q_r_[j] = pb.T_rs * p.position.cast<double>();
-    time_index_[j] = static_cast<uint32_t>(
-        std::lower_bound(times_s_.begin(), times_s_.end(), p.dt_s) - times_s_.begin());
+  times_s_.clear();
+  group_start_.clear();
+  for (size_t k = 0; k < n; ++k) {
+    const cloud::CloudPoint& p = scan.points[order_[k]];
+    q_s_[k] = p.position.cast<double>();
+    q_r_[k] = pb.T_rs * q_s_[k];
+    if (k == 0 || p.dt_s != scan.points[order_[k - 1]].dt_s) {
+      times_s_.push_back(stamp_s + p.dt_s);
+      group_start_.push_back(k);
+    }
   }
-  for (double& t : times_s_) t += stamp_s;
+  group_start_.push_back(n);
+  const size_t num_times = times_s_.size();
   T_kr_.resize(num_times);
   dT_dx_.resize(num_times);
   if (config_.doppler) {
@@ -129,44 +220,15 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
       }
     });
 
-    const float max_pair = static_cast<float>(g.max_pairing_dist_m);
+    GroupContext ctx{config_, g, *pb.map, C_rs, Ad_sr, beta, p2plane,
+                     q_s_, q_r_, group_start_, T_kr_, dT_dx_, w_, dw_dx_};
     const Accumulator acc = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, n, kGrain), Accumulator{},
+        tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
         [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
-          for (size_t j = range.begin(); j != range.end(); ++j) {
-            const uint32_t u = time_index_[j];
-            Eigen::Vector3d q = q_r_[j];
-            DopplerCorrection dc;
-            if (doppler) {
-              dc = ComputeDopplerCorrection(scan.points[j].position.cast<double>(), Ad_sr,
-                                            w_[u], beta);
-              q += C_rs * dc.dq_s;
-            }
-            const SE3& T_kr = T_kr_[u];
-            const Eigen::Vector3d p = T_kr * q;
-            const auto nn = pb.map->Nearest(p.cast<float>(), max_pair);
-            if (nn.point == nullptr) continue;
-            const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
-            Eigen::Matrix3d W;
-            if (p2plane) {
-              const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
-              if (std::abs(nrm.dot(e)) > g.max_planar_dist_m) continue;
-              W = static_cast<double>(nn.point->score) * nrm * nrm.transpose();
-              W.diagonal().array() += config_.info_floor;
-            } else {
-              W = config_.point_to_point_info * Eigen::Matrix3d::Identity();
-            }
-            const double weight = config_.loss.Weight(std::sqrt(e.dot(W * e)));
-            if (weight <= 0.0) continue;
-            // e = p_map - T(t)^-1 q  =>  de/d(pose at t) = C_kr [I, -q^].
-            const Eigen::Matrix3d& C_kr = T_kr.Rotation().Matrix();
-            Eigen::Matrix<double, 3, 6> de_dT;
-            de_dT.leftCols<3>() = C_kr;
-            de_dT.rightCols<3>() = -C_kr * geometry::Hat(q);
-            Eigen::Matrix<double, 3, 12> J = de_dT * dT_dx_[u];
-            if (doppler) J.noalias() -= (C_kr * C_rs * dc.ddq_dw) * dw_dx_[u];
-            a.ne.Add(J, e, W, weight);
-            ++a.matched;
+          if (doppler) {
+            AccumulateGroups<12>(ctx, range.begin(), range.end(), &a);
+          } else {
+            AccumulateGroups<6>(ctx, range.begin(), range.end(), &a);
           }
           return a;
         },

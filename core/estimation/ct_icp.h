@@ -81,9 +81,12 @@ class CtIcp {
  private:
   CtIcpConfig config_;
   Matrix6d qc_;
-  // Per point: robot-frame position (no Doppler) and index of its time.
+  // Points sorted by time: sensor- and robot-frame positions; the points of unique time u
+  // are [group_start_[u], group_start_[u+1]).
+  std::vector<size_t> order_;
+  std::vector<Eigen::Vector3d> q_s_;
   std::vector<Eigen::Vector3d> q_r_;
-  std::vector<uint32_t> time_index_;
+  std::vector<size_t> group_start_;
   // Per unique time: interpolated pose inverse and its Jacobian w.r.t. the latest state.
   std::vector<double> times_s_;
   std::vector<SE3> T_kr_;

@@ -99,8 +99,9 @@ cloud::PointCloud SimulateLidar(const SyntheticScene& scene, const WnoaInterpola
     const double f = (i + 0.5) / model.num_azimuths;
     const double dt = (f - 0.5) * model.sweep_s;
     const double az = 2.0 * kPi * f;
-    const SE3 T_ks = truth.Pose(stamp_s + dt).Inverse() * T_rs;
     for (int k = 0; k < model.num_beams; ++k) {
+      const double dt_k = dt + k * model.beam_time_offset_s;
+      const SE3 T_ks = truth.Pose(stamp_s + dt_k).Inverse() * T_rs;
       const double el = model.min_elevation_rad + (model.max_elevation_rad - model.min_elevation_rad) *
                                                       k / std::max(1, model.num_beams - 1);
       const Eigen::Vector3d d_s(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
@@ -113,7 +114,7 @@ cloud::PointCloud SimulateLidar(const SyntheticScene& scene, const WnoaInterpola
       cloud::CloudPoint p;
       p.position = (range * d_s).cast<float>();
       p.normal = (T_ks.Rotation().Inverse() * n_k).cast<float>();
-      p.dt_s = dt;
+      p.dt_s = dt_k;
       scan.points.push_back(p);
     }
   }

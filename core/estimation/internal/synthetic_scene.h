@@ -42,6 +42,7 @@ struct LidarModel {
   double max_elevation_rad = 0.17;
   double sweep_s = 0.1;  // stamp is mid-sweep
   double max_range_m = 60.0;
+  double beam_time_offset_s = 0.0;  // beam k fires k * this after its azimuth's time
 };
 
 struct RadarModel {
