@@ -1,4 +1,5 @@
 // whiteout eval odometry --pred DIR --gt ROOT [--dim 2|3] [--out FILE.csv|FILE.md|FILE.txt]
+//     [--crop]
 // whiteout eval localization --pred DIR --gt ROOT --ref SEQUENCE
 //     [--ref-sensor lidar|radar] [--test-sensor lidar|radar] [--dim 2|3] [--out FILE]
 // The Boreas devkit's metrics: odometry drift (t_err %, r_err deg/100 m) and metric
@@ -37,6 +38,9 @@ int RunEvalOdometry(int argc, char** argv) {
       {"gt", true, true, "folder holding the Boreas sequence folders named like the files"},
       {"dim", true, false, "3 (SE(3), lidar ground truth; default) or 2 (SE(2), radar)"},
       {"out", true, false, "also write the table: .csv, .md (Markdown) or text otherwise"},
+      {"crop", false, false,
+       "evaluate only the ground truth inside each prediction file's time span (partial runs; "
+       "not a benchmark figure)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -54,7 +58,9 @@ int RunEvalOdometry(int argc, char** argv) {
     return 2;
   }
   const auto dim = *dim_value == 2 ? eval::OdometryDim::kSE2 : eval::OdometryDim::kSE3;
-  auto result = eval::EvaluateOdometryFolder(*args->Get("pred"), *args->Get("gt"), dim);
+  eval::OdometryEvalOptions options;
+  options.crop_to_predictions = args->Has("crop");
+  auto result = eval::EvaluateOdometryFolder(*args->Get("pred"), *args->Get("gt"), dim, options);
   if (!result.ok()) {
     fmt::print(stderr, "eval odometry: {}\n", result.error().message);
     return 1;
@@ -65,6 +71,11 @@ int RunEvalOdometry(int argc, char** argv) {
       fmt::print("note: {}: {} of {} ground-truth stamps had no prediction and were "
                  "WNOA-interpolated\n",
                  s.sequence, s.num_interpolated, s.num_frames);
+    }
+    if (s.cropped_to_predictions) {
+      fmt::print("note: {}: ground truth cropped to the predictions' time span ({} frames); "
+                 "not a benchmark figure\n",
+                 s.sequence, s.num_frames);
     }
     if (dim == eval::OdometryDim::kSE3 && !s.cropped_to_camera) {
       fmt::print("note: {}: no camera stamps, the lidar ground truth was not cropped\n",

@@ -14,9 +14,17 @@ namespace fs = std::filesystem;
 Result<SequenceOdometryResult> EvaluateOdometrySequence(std::span<const StampedPose> gt,
                                                         std::span<const StampedPose> pred,
                                                         OdometryDim dim,
-                                                        double max_extrapolation_s) {
-  if (gt.empty()) return Error{"no ground-truth poses"};
+                                                        const OdometryEvalOptions& options) {
   SequenceOdometryResult r;
+  if (options.crop_to_predictions && !pred.empty()) {
+    const auto before = [](const StampedPose& p, int64_t t) { return p.t_us < t; };
+    const auto after = [](int64_t t, const StampedPose& p) { return t < p.t_us; };
+    const auto lo = std::lower_bound(gt.begin(), gt.end(), pred.front().t_us, before);
+    const auto hi = std::upper_bound(gt.begin(), gt.end(), pred.back().t_us, after);
+    r.cropped_to_predictions = lo != gt.begin() || hi != gt.end();
+    gt = gt.subspan(static_cast<size_t>(lo - gt.begin()), static_cast<size_t>(hi - lo));
+  }
+  if (gt.empty()) return Error{"no ground-truth poses"};
   r.num_frames = gt.size();
   r.num_predictions = pred.size();
   std::vector<int64_t> times;
@@ -30,7 +38,7 @@ Result<SequenceOdometryResult> EvaluateOdometrySequence(std::span<const StampedP
     const auto it = std::lower_bound(pred.begin(), pred.end(), g.t_us, before);
     if (it == pred.end() || it->t_us != g.t_us) ++r.num_interpolated;
   }
-  auto T_pred = InterpolatePoses(pred, times, max_extrapolation_s);
+  auto T_pred = InterpolatePoses(pred, times, options.max_extrapolation_s);
   if (!T_pred.ok()) return Error{"predictions at ground-truth times: " + T_pred.error().message};
   const auto dist = TrajectoryDistances_m(T_gt);
   r.path_length_m = dist.back();
@@ -46,7 +54,8 @@ std::string SequenceNameOfPredictionFile(const fs::path& file) {
 }
 
 Result<OdometryBenchmarkResult> EvaluateOdometryFolder(const fs::path& pred_dir,
-                                                       const fs::path& gt_root, OdometryDim dim) {
+                                                       const fs::path& gt_root, OdometryDim dim,
+                                                       const OdometryEvalOptions& options) {
   std::error_code ec;
   if (!fs::is_directory(pred_dir, ec)) return Error{pred_dir.string() + ": no such folder"};
   std::vector<fs::path> files;
@@ -65,7 +74,7 @@ Result<OdometryBenchmarkResult> EvaluateOdometryFolder(const fs::path& pred_dir,
     if (!gt.ok()) return Error{file.string() + ": ground truth: " + gt.error().message};
     auto pred = ReadOdometryFile(file);
     if (!pred.ok()) return pred.error();
-    auto r = EvaluateOdometrySequence(gt->poses, *pred, dim);
+    auto r = EvaluateOdometrySequence(gt->poses, *pred, dim, options);
     if (!r.ok()) return Error{file.string() + ": " + r.error().message};
     r->sequence = name;
     r->cropped_to_camera = gt->cropped_to_camera;

@@ -24,7 +24,16 @@ struct SequenceOdometryResult {
   size_t num_interpolated = 0;  // ground-truth stamps without a prediction at that stamp
   double path_length_m = 0;     // along the ground truth
   bool cropped_to_camera = false;
+  bool cropped_to_predictions = false;  // see OdometryEvalOptions
   OdometryError error;
+};
+
+struct OdometryEvalOptions {
+  // Ground-truth stamps further than this outside the predictions are an error.
+  double max_extrapolation_s = 1.0;
+  // Evaluate only the ground truth inside the predictions' time span (a partial run).
+  // The devkit has no such mode: figures of a cropped run are not benchmark figures.
+  bool crop_to_predictions = false;
 };
 
 struct OdometryBenchmarkResult {
@@ -35,12 +44,11 @@ struct OdometryBenchmarkResult {
   double r_err_deg_per_100m() const { return 100.0 * r_err_deg_per_m; }
 };
 
-// One sequence from poses in memory. Predictions further than max_extrapolation_s
-// outside the ground-truth span are an error.
+// One sequence from poses in memory.
 Result<SequenceOdometryResult> EvaluateOdometrySequence(std::span<const StampedPose> gt,
                                                         std::span<const StampedPose> pred,
                                                         OdometryDim dim,
-                                                        double max_extrapolation_s = 1.0);
+                                                        const OdometryEvalOptions& options = {});
 
 // "boreas-2021-08-05-13-34_kstrongest.txt" -> "boreas-2021-08-05-13-34".
 std::string SequenceNameOfPredictionFile(const std::filesystem::path& file);
@@ -48,6 +56,7 @@ std::string SequenceNameOfPredictionFile(const std::filesystem::path& file);
 // Every .txt in pred_dir; an error (naming the file) stops the benchmark.
 Result<OdometryBenchmarkResult> EvaluateOdometryFolder(const std::filesystem::path& pred_dir,
                                                        const std::filesystem::path& gt_root,
-                                                       OdometryDim dim);
+                                                       OdometryDim dim,
+                                                       const OdometryEvalOptions& options = {});
 
 }  // namespace whiteout::eval

@@ -165,6 +165,31 @@ TEST_CASE("benchmark = mean over sequences; file name suffixes are ignored") {
                                r->sequences[1].error.r_err_deg_per_m)));
 }
 
+TEST_CASE("a partial run can be evaluated on the ground truth it spans") {
+  // Predictions (exact, plus 1 % vertical drift of the distance) for frames 2000..5999
+  // only: refused as a benchmark, evaluated on those 4000 frames when cropping.
+  const auto gt = GroundTruth(kDrive, OdometryDim::kSE3);
+  const auto d = Distances(gt);
+  std::vector<StampedPose> pred;
+  for (size_t k = 2000; k < 6000; ++k) {
+    const SE3 T_iv = gt[k].T_vi.Inverse();
+    pred.push_back({gt[k].t_us, SE3(T_iv.Rotation(), T_iv.Translation() +
+                                                         Eigen::Vector3d(0, 0, 0.01 * d[k]))
+                                    .Inverse()});
+  }
+  CHECK_FALSE(EvaluateOdometrySequence(gt, pred, OdometryDim::kSE3).ok());
+  OdometryEvalOptions crop;
+  crop.crop_to_predictions = true;
+  const auto r = EvaluateOdometrySequence(gt, pred, OdometryDim::kSE3, crop);
+  REQUIRE_MESSAGE(r.ok(), r.error().message);
+  CHECK(r->cropped_to_predictions);
+  CHECK(r->num_frames == 4000);
+  CHECK(r->num_interpolated == 0);
+  CHECK(r->path_length_m == doctest::Approx(d[5999] - d[2000]).epsilon(1e-9));
+  CHECK(r->error.t_err_percent > 1.0);
+  CHECK(r->error.t_err_percent <= 1.0 * (1.0 + MaxStep(d) / 100.0));
+}
+
 TEST_CASE("benchmark errors name the prediction file") {
   const auto gt = GroundTruth(kDrive, OdometryDim::kSE3);
   // Predictions that stop 10 s before the ground truth ends.
