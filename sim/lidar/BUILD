@@ -47,3 +47,23 @@ cc_binary(
         "@opencv",
     ],
 )
+
+cc_test(
+    name = "alpha_prime_test",
+    srcs = ["alpha_prime_test.cc"],
+    deps = [
+        ":lidar",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_test(
+    name = "lidar_simulator_test",
+    srcs = ["lidar_simulator_test.cc"],
+    deps = [
+        ":lidar",
+        "//sim/world",
+        "//third_party:doctest_main",
+        "@tbb",
+    ],
+)

@@ -51,6 +51,14 @@ struct WorldObject {
   Eigen::Vector3f half_extent;   // half size of the axis-aligned bounding box
 };
 
+// A box placed exactly as given (scripted scenes and tests), on top of the procedural scene.
+struct BoxSpec {
+  Eigen::Vector3d base_center_local;  // centre of the bottom face
+  Eigen::Vector3d size_m;             // length (along yaw), width, height
+  double yaw_rad = 0;
+  int material_id = 0;                // see sim/world/materials.h
+};
+
 struct WorldConfig {
   std::vector<Eigen::Vector3d> centerline_enu;  // route polyline (sensor positions), ENU metres
   Eigen::Vector3d origin_enu = Eigen::Vector3d::Zero();  // local frame origin; Embree works
@@ -62,6 +70,8 @@ struct WorldConfig {
   // Added members (not part of the agreed minimum):
   double sensor_height_m = 2.0;  // centerline points are this far above the road surface
   double corridor_m = 80.0;      // geometry is built only within this distance of the route
+  bool populate = true;          // false: only road and terrain (plus extra_boxes)
+  std::vector<BoxSpec> extra_boxes;
 };
 
 class World {

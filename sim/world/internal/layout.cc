@@ -55,6 +55,17 @@ class LayoutBuilder {
   Status Run() {
     Road();
     if (Status st = Terrain(); !st.ok()) return st;
+    for (const BoxSpec& b : config_.extra_boxes) {
+      if (b.material_id < 0 || b.material_id >= kNumMaterials) {
+        return Error{"sim/world: extra box material " + std::to_string(b.material_id) +
+                     " is not in the material table"};
+      }
+      NewObject(ObjectKind::kStructure);
+      mesh_.AddBox(b.material_id, b.base_center_local,
+                   Eigen::Vector2d(std::cos(b.yaw_rad), std::sin(b.yaw_rad)), b.size_m.x(),
+                   b.size_m.y(), b.size_m.z());
+    }
+    if (!config_.populate) return Ok{};
     for (int side : {-1, 1}) {
       Buildings(side);
       Yard(side);

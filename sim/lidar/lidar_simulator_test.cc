@@ -1,0 +1,265 @@
+#include "sim/lidar/lidar_simulator.h"
+
+#include <doctest/doctest.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <numeric>
+
+#include "sim/lidar/alpha_prime.h"
+#include "sim/world/materials.h"
+
+namespace whiteout::sim {
+namespace {
+
+using geometry::SE3;
+using geometry::SO3;
+
+constexpr double kSensorZ = 2.0;  // the road is at z = 0 in these scenes
+
+// A straight road along x through a closed 60 m x 60 m x 20 m hall, or open (only the
+// road and terrain) when hall is false; extra boxes as given.
+std::unique_ptr<World> TestWorld(bool hall, std::vector<BoxSpec> boxes = {}) {
+  WorldConfig c;
+  for (int x = -120; x <= 120; x += 2) c.centerline_enu.push_back(Eigen::Vector3d(x, 0, kSensorZ));
+  c.origin_enu = Eigen::Vector3d::Zero();
+  c.populate = false;
+  if (hall) {
+    const double h = 20;
+    boxes.push_back({Eigen::Vector3d(30.25, 0, -1), Eigen::Vector3d(0.5, 61, h + 1), 0, kMatConcrete});
+    boxes.push_back({Eigen::Vector3d(-30.25, 0, -1), Eigen::Vector3d(0.5, 61, h + 1), 0, kMatConcrete});
+    boxes.push_back({Eigen::Vector3d(0, 30.25, -1), Eigen::Vector3d(61, 0.5, h + 1), 0, kMatConcrete});
+    boxes.push_back({Eigen::Vector3d(0, -30.25, -1), Eigen::Vector3d(61, 0.5, h + 1), 0, kMatConcrete});
+    boxes.push_back({Eigen::Vector3d(0, 0, h), Eigen::Vector3d(61, 61, 0.5), 0, kMatConcrete});
+  }
+  c.extra_boxes = std::move(boxes);
+  auto w = World::Build(c);
+  REQUIRE_MESSAGE(w.ok(), (w.ok() ? "" : w.error().message));
+  return std::move(w).value();
+}
+
+SE3 Static(double x = 0) { return SE3(SO3(), Eigen::Vector3d(x, 0, kSensorZ)); }
+
+double Elevation(const boreas::LidarPoint& p) {
+  return std::atan2(p.z, std::hypot(p.x, p.y)) * 180.0 / M_PI;
+}
+double Range(const boreas::LidarPoint& p) { return std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z); }
+
+TEST_CASE("a closed hall returns nearly every beam; rings follow the elevation table") {
+  const auto world = TestWorld(true);
+  LidarSimulator lidar(*world, LidarConfig{});
+  const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, 1);
+  const size_t beams = size_t(kAlphaPrimeLasers) * 1800;
+  MESSAGE("hall sweep: " << scan.points.size() << " of " << beams << " beams");
+  CHECK(scan.points.size() <= beams);
+  CHECK(scan.points.size() > 0.995 * beams);
+  const auto& table = AlphaPrimeElevationsDeg();
+  std::vector<int> per_laser(kAlphaPrimeLasers, 0);
+  for (const auto& p : scan.points) {
+    const int id = static_cast<int>(p.laser_id);
+    REQUIRE(float(id) == p.laser_id);
+    REQUIRE(id >= 0);
+    REQUIRE(id < kAlphaPrimeLasers);
+    ++per_laser[static_cast<size_t>(id)];
+    CHECK(std::abs(Elevation(p) - table[static_cast<size_t>(id)]) < 0.01);
+    CHECK(std::abs(p.t) <= 0.05f);
+  }
+  for (int n : per_laser) CHECK(n > 1780);
+}
+
+TEST_CASE("identical seeds give identical sweeps, whatever the thread count") {
+  const auto world = TestWorld(false);
+  LidarConfig config;
+  config.weather.snow_mm_h = 2.5;
+  LidarSimulator lidar(*world, config);
+  auto pose = [](double t) { return SE3(SO3::RotZ(0.3 * t), Eigen::Vector3d(15 * t, 0, kSensorZ)); };
+  const auto a = lidar.Sweep(2'000'000, pose, 11);
+  boreas::LidarScan b;
+  tbb::task_arena single(1);
+  single.execute([&] { b = lidar.Sweep(2'000'000, pose, 11); });
+  REQUIRE(a.points.size() == b.points.size());
+  CHECK(std::memcmp(a.points.data(), b.points.data(), a.points.size() * sizeof(boreas::LidarPoint)) == 0);
+  const auto c = lidar.Sweep(2'000'000, pose, 12);
+  const size_t n = std::min(a.points.size(), c.points.size());
+  size_t same = 0;
+  for (size_t i = 0; i < n; ++i) same += a.points[i].x == c.points[i].x;
+  CHECK(same < n / 10);
+}
+
+TEST_CASE("range noise on a flat wall matches the configured sigma") {
+  // A wall 10 m ahead (x = 10) between y = -5 and 5, up to 6 m.
+  const auto world = TestWorld(false, {{Eigen::Vector3d(10.25, 0, -0.5), Eigen::Vector3d(0.5, 10, 6.5), 0, kMatPlaster}});
+  for (double sigma : {0.03, 0.08}) {
+    LidarConfig config;
+    config.range_noise_m = sigma;
+    LidarSimulator lidar(*world, config);
+    const auto scan = lidar.Sweep(0, [](double) { return Static(); }, 5);
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (const auto& p : scan.points) {
+      const double r = Range(p);
+      const double dx = p.x / r;
+      if (dx < 0.9 || std::abs(p.y / r * 10.0 / dx) > 4.0 || p.z / r * 10 / dx < -1.0) continue;
+      const double r_true = 9.999 / dx;  // the wall face is at x = 10 (float geometry)
+      const double e = r - r_true;
+      if (std::abs(e) > 10 * sigma) continue;  // another surface (the road)
+      sum += e, sum2 += e * e, ++n;
+    }
+    REQUIRE(n > 2000);
+    const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+    MESSAGE("wall at 10 m, sigma " << sigma << ": " << n << " points, mean " << mean << " m, sd " << sd << " m");
+    CHECK(std::abs(mean) < 0.1 * sigma + 0.002);
+    CHECK(sd == doctest::Approx(sigma).epsilon(0.05));
+  }
+}
+
+TEST_CASE("intensity follows albedo and incidence; weak far returns drop out") {
+  // Dark and bright walls at increasing ranges, each seen across 20 deg of azimuth.
+  auto wall = [](double x, int mat) {
+    return BoxSpec{Eigen::Vector3d(x + 0.25, 0, -1), Eigen::Vector3d(0.5, 2 * x * std::tan(0.17), 12), 0, mat};
+  };
+  auto fraction = [&](double x, int mat) {
+    const auto world = TestWorld(false, {wall(x, mat)});
+    LidarSimulator lidar(*world, LidarConfig{});
+    const auto scan = lidar.Sweep(0, [](double) { return Static(); }, 3);
+    // Beams aimed at the wall: |azimuth| < 8 deg, elevation in [0, 1] deg.
+    int hit = 0;
+    double intensity = 0;
+    for (const auto& p : scan.points) {
+      const double az = std::atan2(p.y, p.x), el = Elevation(p);
+      if (std::abs(az) < 8 * M_PI / 180 && el >= 0 && el <= 1 && std::abs(p.x - x) < 1) {
+        ++hit, intensity += p.intensity;
+      }
+    }
+    int lasers = 0;
+    for (double e : AlphaPrimeElevationsDeg()) lasers += e >= 0 && e <= 1;
+    const int beams = 80 * lasers;  // 16 deg / 0.2 deg x lasers in [0, 1] deg
+    return std::pair<double, double>(double(hit) / beams, hit ? intensity / hit : 0);
+  };
+  const auto [dark_near, dark_near_i] = fraction(60, kMatCarDark);
+  const auto [bright_near, bright_near_i] = fraction(60, kMatPlaster);
+  const auto [dark_far, dark_far_i] = fraction(250, kMatCarDark);
+  const auto [bright_far, bright_far_i] = fraction(250, kMatPlaster);
+  const auto [beyond, beyond_i] = fraction(320, kMatPlaster);
+  MESSAGE("detected: dark 60 m " << dark_near << ", bright 60 m " << bright_near << ", dark 250 m "
+                                 << dark_far << ", bright 250 m " << bright_far << ", bright 320 m " << beyond);
+  CHECK(dark_near > 0.95);
+  CHECK(bright_near > 0.95);
+  CHECK(dark_far < 0.2);
+  CHECK(bright_far > 0.9);
+  CHECK(beyond == 0.0);
+  // Intensity: ~100 * albedo at normal incidence.
+  CHECK(dark_near_i == doctest::Approx(100 * 0.06).epsilon(0.3));
+  CHECK(bright_near_i == doctest::Approx(100 * 0.55).epsilon(0.1));
+}
+
+// Distance from a local-frame point to the hall's walls and ceiling.
+double HallDistance(const Eigen::Vector3d& q) {
+  return std::min({std::abs(q.x() - 30), std::abs(q.x() + 30), std::abs(q.y() - 30),
+                   std::abs(q.y() + 30), std::abs(q.z() - 20)});
+}
+
+TEST_CASE("motion distortion: each point agrees with the pose at its own firing time") {
+  const auto world = TestWorld(true);
+  LidarSimulator lidar(*world, LidarConfig{});
+  // 20 m/s forward while turning at 0.5 rad/s.
+  auto pose = [](double t) {
+    const double dt = t - 3.0;
+    return SE3(SO3::RotZ(0.5 * dt), Eigen::Vector3d(20 * dt, 0, kSensorZ));
+  };
+  const auto scan = lidar.Sweep(3'000'000, pose, 9);
+  const SE3 T_mid = pose(3.0);
+  std::vector<double> err_own, err_mid;
+  for (size_t i = 0; i < scan.points.size(); ++i) {
+    const auto& p = scan.points[i];
+    const Eigen::Vector3d q(p.x, p.y, p.z);
+    const Eigen::Vector3d own = pose(scan.PointTime(i)) * q;
+    if (own.z() < 1.0 || std::abs(p.t) < 0.03) continue;  // wall/ceiling points, sweep ends
+    err_own.push_back(HallDistance(own));
+    err_mid.push_back(HallDistance(T_mid * q));
+  }
+  REQUIRE(err_own.size() > 20000);
+  auto median = [](std::vector<double> v) {
+    std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
+    return v[v.size() / 2];
+  };
+  const double m_own = median(err_own), m_mid = median(err_mid);
+  MESSAGE("median distance to the hall: per-firing pose " << m_own << " m, sweep-middle pose " << m_mid << " m");
+  CHECK(m_own < 0.04);
+  CHECK(m_mid > 0.3);
+}
+
+TEST_CASE("snow: spurious near-range points grow with the snowfall rate") {
+  const auto world = TestWorld(true);
+  int prev = -1;
+  for (double rate : {0.0, 0.5, 2.5, 10.0}) {
+    LidarConfig config;
+    config.weather.snow_mm_h = rate;
+    LidarSimulator lidar(*world, config);
+    std::vector<LidarEchoSource> src;
+    const auto scan = lidar.Sweep(0, [](double) { return Static(); }, 21, &src);
+    REQUIRE(src.size() == scan.points.size());
+    int particles = 0, near = 0;
+    for (size_t i = 0; i < src.size(); ++i) {
+      if (src[i] != LidarEchoSource::kParticle) continue;
+      ++particles;
+      near += Range(scan.points[i]) < 15.0;
+    }
+    MESSAGE("snow " << rate << " mm/h: " << particles << " particle points of " << scan.points.size()
+                    << ", " << near << " within 15 m");
+    if (rate == 0) CHECK(particles == 0);
+    CHECK(particles > prev);
+    if (rate >= 2.5) CHECK(near > 0.7 * particles);
+    prev = particles;
+  }
+}
+
+TEST_CASE("a 90 deg window blockage empties that sector") {
+  const auto world = TestWorld(true);
+  LidarConfig config;
+  config.weather.blocked_from_deg = 30;
+  config.weather.blocked_width_deg = 90;
+  LidarSimulator lidar(*world, config);
+  const auto scan = lidar.Sweep(0, [](double) { return Static(); }, 4);
+  int inside = 0;
+  for (const auto& p : scan.points) {
+    const double az = std::atan2(p.y, p.x) * 180 / M_PI;
+    inside += az > 30.2 && az < 119.8;
+  }
+  CHECK(inside == 0);
+  const double kept = double(scan.points.size()) / (kAlphaPrimeLasers * 1800);
+  MESSAGE("blocked 30..120 deg: kept " << kept << " of the beams");
+  CHECK(kept == doctest::Approx(0.75).epsilon(0.01));
+}
+
+TEST_CASE("rain wets the road: fewer ground returns; fog adds near returns") {
+  const auto world = TestWorld(false);
+  auto ground_points = [&](Weather w, int* fog_points) {
+    LidarConfig config;
+    config.weather = w;
+    LidarSimulator lidar(*world, config);
+    std::vector<LidarEchoSource> src;
+    const auto scan = lidar.Sweep(0, [](double) { return Static(); }, 8, &src);
+    int n = 0;
+    for (size_t i = 0; i < src.size(); ++i) {
+      n += src[i] == LidarEchoSource::kSurface && scan.points[i].z < -1.5f;
+      if (fog_points) *fog_points += src[i] == LidarEchoSource::kFog;
+    }
+    return n;
+  };
+  Weather rain;
+  rain.rain_mm_h = 10;
+  const int dry = ground_points(Weather{}, nullptr), wet = ground_points(rain, nullptr);
+  MESSAGE("ground returns: dry " << dry << ", rain 10 mm/h " << wet);
+  CHECK(wet < 0.8 * dry);
+  Weather fog;
+  fog.fog_alpha = 0.06;
+  int fog_points = 0;
+  ground_points(fog, &fog_points);
+  CHECK(fog_points > 10000);
+}
+
+}  // namespace
+}  // namespace whiteout::sim
