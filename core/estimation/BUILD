@@ -120,7 +120,10 @@ cc_library(
     testonly = True,
     srcs = ["internal/synthetic_scene.cc"],
     hdrs = ["internal/synthetic_scene.h"],
-    visibility = ["//visibility:private"],
+    visibility = [
+        "//apps/bench:__pkg__",
+        "//core/estimation:__pkg__",
+    ],
     deps = [
         ":doppler",
         ":wnoa_trajectory",
