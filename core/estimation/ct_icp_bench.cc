@@ -3,6 +3,7 @@
 // (400 azimuths x 5 targets, ~2k points, 4 Hz, 10 m/s, Doppler on), each solved against a
 // map of the yard from a constant-velocity guess. Prints steps per second and accuracy.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <vector>
 
@@ -34,7 +35,7 @@ std::vector<TrajectoryState> Drive(double t0, double dt, int n, double x0, doubl
 }
 
 struct Stats {
-  double seconds = 0.0, pose_err = 0.0, vel_err = 0.0, iters = 0.0, points = 0.0;
+  double seconds = 0.0, cpu_seconds = 0.0, pose_err = 0.0, vel_err = 0.0, iters = 0.0, points = 0.0;
   int steps = 0, failures = 0;
 };
 
@@ -48,7 +49,9 @@ Stats RunSequence(const CtIcpConfig& cfg, const std::vector<TrajectoryState>& tr
       TrajectoryState guess = truth[i - 1];
       guess.T_rk = SE3::Exp((truth[i].t_s - truth[i - 1].t_s) * truth[i - 1].w) * truth[i - 1].T_rk;
       const auto t0 = Clock::now();
+      const std::clock_t c0 = std::clock();
       const auto r = icp.Run({&scans[i], T_rs, truth[i - 1], guess, &map});
+      s.cpu_seconds += static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       s.seconds += std::chrono::duration<double>(Clock::now() - t0).count();
       ++s.steps;
       if (!r.ok()) {
@@ -66,9 +69,10 @@ Stats RunSequence(const CtIcpConfig& cfg, const std::vector<TrajectoryState>& tr
 
 void Print(const char* name, const Stats& s) {
   const double ok = std::max(1, s.steps - s.failures);
-  std::printf("%-24s %6.1f steps/s  (%.1f ms/step, %.0f points, %.1f iterations, "
-              "pose err %.4f m, vel err %.3f m/s, %d failures of %d)\n",
-              name, s.steps / s.seconds, 1e3 * s.seconds / s.steps, s.points / ok, s.iters / ok,
+  std::printf("%-26s %6.1f steps/s  (%.1f ms/step wall, %.1f ms CPU, %.0f points, "
+              "%.1f iterations, pose err %.4f m, vel err %.3f m/s, %d failures of %d)\n",
+              name, s.steps / s.seconds, 1e3 * s.seconds / s.steps,
+              1e3 * s.cpu_seconds / s.steps, s.points / ok, s.iters / ok,
               s.pose_err / ok, s.vel_err / ok, s.failures, s.steps);
 }
 
