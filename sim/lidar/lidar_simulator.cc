@@ -4,6 +4,7 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 #include "sim/lidar/alpha_prime.h"
@@ -70,17 +71,25 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
       const Eigen::Matrix3f& Rk = R[static_cast<size_t>(k)];
       const Eigen::Vector3f& o = O[static_cast<size_t>(k)];
       const float t_rel = static_cast<float>(FiringTimeOffsetS(k));
+      std::array<Eigen::Vector3f, kLasers> dirs;
+      std::array<std::optional<SurfaceHit>, kLasers> first;
+      for (int l = 0; l < kLasers; ++l) {
+        dirs[static_cast<size_t>(l)] =
+            Rk * Eigen::Vector3f(cos_elev_[static_cast<size_t>(l)] * ca,
+                                 cos_elev_[static_cast<size_t>(l)] * sa, sin_elev_[static_cast<size_t>(l)]);
+      }
+      world_.FirstHitPacket(o, dirs, min_range, max_range, first);
       for (int l = 0; l < kLasers; ++l) {
         Rng rng(HashSeed({seed, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
         const Eigen::Vector3f d_s(cos_elev_[static_cast<size_t>(l)] * ca,
                                   cos_elev_[static_cast<size_t>(l)] * sa,
                                   sin_elev_[static_cast<size_t>(l)]);
-        const Eigen::Vector3f d = Rk * d_s;
+        const Eigen::Vector3f& d = dirs[static_cast<size_t>(l)];
         // Hard target; partially transparent surfaces (foliage, chain-link) let a ray through.
-        std::optional<SurfaceHit> hit;
+        std::optional<SurfaceHit> hit = first[static_cast<size_t>(l)];
         float near_m = min_range;
         for (int pass = 0; pass < 8; ++pass) {
-          hit = world_.FirstHit(o, d, near_m, max_range);
+          if (pass > 0) hit = world_.FirstHit(o, d, near_m, max_range);
           if (!hit) break;
           const float tx = world_.material(hit->material_id).lidar_transmission;
           if (tx > 0 && rng.Uniform() < tx) {

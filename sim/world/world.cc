@@ -161,6 +161,55 @@ std::optional<SurfaceHit> World::FirstHit(const Eigen::Vector3f& origin_local,
   return hit;
 }
 
+void World::FirstHitPacket(const Eigen::Vector3f& origin_local,
+                           std::span<const Eigen::Vector3f> dirs, float near_m, float far_m,
+                           std::span<std::optional<SurfaceHit>> out) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  const size_t n = std::min(dirs.size(), out.size());
+  for (size_t base = 0; base < n; base += 16) {
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    const size_t m = std::min<size_t>(16, n - base);
+    for (size_t i = 0; i < 16; ++i) {
+      const Eigen::Vector3f& d = dirs[base + std::min(i, m - 1)];
+      valid[i] = i < m ? -1 : 0;
+      rh.ray.org_x[i] = origin_local.x();
+      rh.ray.org_y[i] = origin_local.y();
+      rh.ray.org_z[i] = origin_local.z();
+      rh.ray.dir_x[i] = d.x();
+      rh.ray.dir_y[i] = d.y();
+      rh.ray.dir_z[i] = d.z();
+      rh.ray.tnear[i] = near_m;
+      rh.ray.tfar[i] = far_m;
+      rh.ray.time[i] = 0;
+      rh.ray.mask[i] = 0xFFFFFFFFu;
+      rh.ray.id[i] = static_cast<unsigned>(i);
+      rh.ray.flags[i] = 0;
+      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
+      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, impl_->scene, &context, &rh);
+    for (size_t i = 0; i < m; ++i) {
+      auto& o = out[base + i];
+      const unsigned g = rh.hit.geomID[i];
+      if (g == RTC_INVALID_GEOMETRY_ID) {
+        o.reset();
+        continue;
+      }
+      const Eigen::Vector3f nrm(rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]);
+      const float len = nrm.norm();
+      SurfaceHit hit;
+      hit.range_m = rh.ray.tfar[i];
+      hit.cos_incidence = len > 0 ? std::abs(nrm.dot(dirs[base + i])) / len : 1.0;
+      hit.material_id = impl_->geometry_material[g];
+      hit.geometry_id = impl_->primitive_object[g][rh.hit.primID[i]];
+      o = hit;
+    }
+  }
+}
+
 int World::AllHits(const Eigen::Vector3f& origin_local, const Eigen::Vector3f& dir_unit,
                    float far_m, std::span<SurfaceHit> out) const {
   int n = 0;

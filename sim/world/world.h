@@ -95,6 +95,10 @@ class World {
   double GroundZ(double x_local, double y_local) const;
 
   // Added members:
+  // FirstHit for many rays from one origin (e.g. one lidar firing), traced as coherent
+  // packets of 16: out[i] = FirstHit(origin_local, dirs[i], near_m, far_m).
+  void FirstHitPacket(const Eigen::Vector3f& origin_local, std::span<const Eigen::Vector3f> dirs,
+                      float near_m, float far_m, std::span<std::optional<SurfaceHit>> out) const;
   int num_materials() const;
   const std::string& material_name(int material_id) const;
   const std::vector<WorldObject>& objects() const;

@@ -145,6 +145,30 @@ TEST_CASE("the scene has every kind of object, off the road and inside the corri
   }
 }
 
+TEST_CASE("FirstHitPacket agrees with FirstHit ray by ray") {
+  const WorldConfig c = TestConfig();
+  const auto w = BuildOrDie(c);
+  const Eigen::Vector3f o(120, 0, 2);
+  std::vector<Eigen::Vector3f> dirs;
+  for (int i = 0; i < 203; ++i) {  // not a multiple of 16
+    const float az = i * 0.031f, el = -0.4f + 0.004f * i;
+    dirs.push_back(Eigen::Vector3f(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el)));
+  }
+  std::vector<std::optional<SurfaceHit>> out(dirs.size());
+  w->FirstHitPacket(o, dirs, 0.5f, 250.f, out);
+  int hits = 0;
+  for (size_t i = 0; i < dirs.size(); ++i) {
+    const auto single = w->FirstHit(o, dirs[i], 0.5f, 250.f);
+    REQUIRE(single.has_value() == out[i].has_value());
+    if (!single) continue;
+    ++hits;
+    CHECK(out[i]->range_m == doctest::Approx(single->range_m).epsilon(1e-5));
+    CHECK(out[i]->material_id == single->material_id);
+    CHECK(out[i]->geometry_id == single->geometry_id);
+  }
+  CHECK(hits > 100);
+}
+
 TEST_CASE("AllHits sees past the first surface, in increasing range") {
   const WorldConfig c = TestConfig();
   const auto w = BuildOrDie(c);
