@@ -17,34 +17,50 @@ using internal::PackVoxel;
 using internal::VoxelCoord;
 using internal::VoxelHashIndex;
 
+namespace {
+
+// Neighbour-grid cells are `k` voxels wide (k = ceil(radius / voxel)), so voxels nest in
+// cells and one sort by cell serves both the downsampling and the neighbour search.
+int CellVoxels(const LidarPreprocessConfig& c) {
+  return std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / c.voxel_size_m - 1e-9)));
+}
+
+inline int32_t FloorDiv(int32_t a, int32_t k) { return a >= 0 ? a / k : -((-a + k - 1) / k); }
+
+}  // namespace
+
 Status ValidateConfig(const LidarPreprocessConfig& c) {
   auto bad = [](const std::string& what) { return Error{"lidar preprocessing config: " + what}; };
   if (!(c.max_range_m > 0.0)) return bad("max_range_m must be > 0");
   if (!(c.voxel_size_m > 0.0)) return bad("voxel_size_m must be > 0");
   if (!(c.neighbour_radius_m > 0.0)) return bad("neighbour_radius_m must be > 0");
-  if (c.max_range_m / c.voxel_size_m > 1e6 || c.max_range_m / c.neighbour_radius_m > 1e6)
-    return bad("max_range_m is too large for the voxel size (over a million voxels across)");
+  if (c.neighbour_radius_m > 4.0 * c.voxel_size_m) return bad("neighbour_radius_m must be <= 4 x voxel_size_m");
+  if (c.max_range_m / c.voxel_size_m > 1e6) return bad("max_range_m is too large for the voxel size");
   if (!(c.min_spread_ratio >= 0.0 && c.min_spread_ratio < 1.0)) return bad("min_spread_ratio must be in [0, 1)");
   if (c.min_neighbours < 3) return bad("min_neighbours must be >= 3");
-  if (c.max_points < 0) return bad("max_points must be >= 0");
   if (c.max_samples_per_cell < 1) return bad("max_samples_per_cell must be >= 1");
+  if (c.max_points < 0) return bad("max_points must be >= 0");
   return Ok{};
 }
 
 struct LidarPreprocessor::Scratch {
-  std::vector<int32_t> cropped;        // indices into the scan of points within range
-  std::vector<int32_t> cell_of;        // neighbour-grid cell id of each cropped point
-  std::vector<int32_t> cell_start;     // cells' ranges in `sorted`, size cells + 1
-  std::vector<Eigen::Vector3f> sorted; // cropped points grouped by neighbour-grid cell
-  std::vector<int32_t> best;           // per voxel: cropped index nearest the centre
-  std::vector<float> best_d2;
-  std::vector<int32_t> voxel_of;       // voxel id of each cropped point
-  std::vector<internal::PlaneFit> fits;
-  std::vector<int32_t> selected;
-  std::vector<int32_t> group_start;   // kept voxels grouped by neighbour-grid cell
-  std::vector<int32_t> grouped;
+  std::vector<int32_t> cropped;          // scan indices of the points within range
+  std::vector<Eigen::Vector3i> voxel;    // voxel coordinates of each cropped point
+  std::vector<int32_t> cell_of;          // cell id of each cropped point
+  std::vector<int32_t> cell_start;       // cells' ranges in the sorted arrays, size cells + 1
   std::vector<int32_t> cursor;
-  VoxelHashIndex cells, voxels;
+  std::vector<Eigen::Vector3f> sorted;   // cropped points grouped by cell (input order within)
+  std::vector<int32_t> sorted_index;     // their cropped indices
+  std::vector<Eigen::Vector3i> sorted_voxel;  // and voxel coordinates
+  // Per cell, an even subsample of at most max_samples_per_cell of its points (all of
+  // them in most cells), as contiguous x, y, z arrays for the vectorized neighbour sums.
+  std::vector<int32_t> thin_start;
+  std::vector<float> thin_x, thin_y, thin_z;
+  // Per cell, k^3 slots, one per voxel nested in it: the kept point and its plane fit.
+  std::vector<int32_t> kept;             // cropped index, or -1 for an empty voxel
+  std::vector<internal::PlaneFit> fits;
+  std::vector<int32_t> selected;         // slots that pass the filter
+  VoxelHashIndex cells;
 };
 
 LidarPreprocessor::LidarPreprocessor(LidarPreprocessConfig config)
@@ -75,113 +91,131 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
   const size_t n = s.cropped.size();
   if (n == 0) return out;
 
-  // 2. Neighbour grid (cell = search radius, so a 3x3x3 block holds every point within
-  //    the radius), stored as a counting sort of the cropped points by cell.
-  const float radius = static_cast<float>(config_.neighbour_radius_m);
-  const float inv_cell = 1.0f / radius;
-  s.cells.Reset(n / 4 + 16);
-  s.cell_of.resize(n);
-  int32_t num_cells = 0;
-  for (size_t k = 0; k < n; ++k) {
-    const auto& p = scan.points[s.cropped[k]];
-    const uint64_t key = PackVoxel(VoxelCoord(p.x, inv_cell), VoxelCoord(p.y, inv_cell), VoxelCoord(p.z, inv_cell));
-    const int32_t id = s.cells.FindOrInsert(key, num_cells);
-    if (id == num_cells) ++num_cells;
-    s.cell_of[k] = id;
-  }
-  s.cell_start.assign(size_t(num_cells) + 1, 0);
-  for (size_t k = 0; k < n; ++k) ++s.cell_start[s.cell_of[k] + 1];
-  for (int32_t c = 0; c < num_cells; ++c) s.cell_start[c + 1] += s.cell_start[c];
-  s.sorted.resize(n);
-  {
-    // Scatter using best[] as a temporary cursor array.
-    s.best.assign(s.cell_start.begin(), s.cell_start.end() - 1);
-    for (size_t k = 0; k < n; ++k) {
-      const auto& p = scan.points[s.cropped[k]];
-      s.sorted[s.best[s.cell_of[k]]++] = Eigen::Vector3f(p.x, p.y, p.z);
-    }
-  }
-
-  // 3. Voxel downsampling: per voxel, the cropped point nearest the voxel centre.
+  // 2. Voxel coordinates (parallel), then cell ids through the hash (sequential), then a
+  //    stable counting sort of the points by cell.
   const float voxel = static_cast<float>(config_.voxel_size_m);
   const float inv_voxel = 1.0f / voxel;
-  s.voxels.Reset(n / 4 + 16);
-  s.best.clear();
-  s.best_d2.clear();
-  for (size_t k = 0; k < n; ++k) {
-    const auto& p = scan.points[s.cropped[k]];
-    const int32_t ix = VoxelCoord(p.x, inv_voxel), iy = VoxelCoord(p.y, inv_voxel), iz = VoxelCoord(p.z, inv_voxel);
-    const float dx = p.x - (ix + 0.5f) * voxel, dy = p.y - (iy + 0.5f) * voxel, dz = p.z - (iz + 0.5f) * voxel;
-    const float d2 = dx * dx + dy * dy + dz * dz;
-    const int32_t next = static_cast<int32_t>(s.best.size());
-    const int32_t id = s.voxels.FindOrInsert(PackVoxel(ix, iy, iz), next);
-    if (id == next) {
-      s.best.push_back(static_cast<int32_t>(k));
-      s.best_d2.push_back(d2);
-    } else if (d2 < s.best_d2[id] || (d2 == s.best_d2[id] && int32_t(k) < s.best[id])) {
-      s.best[id] = static_cast<int32_t>(k);
-      s.best_d2[id] = d2;
+  const int32_t k = CellVoxels(config_);
+  const float cell_size = k * voxel;
+  s.voxel.resize(n);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const auto& p = scan.points[s.cropped[i]];
+      s.voxel[i] = Eigen::Vector3i(VoxelCoord(p.x, inv_voxel), VoxelCoord(p.y, inv_voxel), VoxelCoord(p.z, inv_voxel));
     }
+  });
+  s.cells.Reset(n / 8 + 16);
+  s.cell_of.resize(n);
+  int32_t num_cells = 0;
+  for (size_t i = 0; i < n; ++i) {
+    const Eigen::Vector3i& v = s.voxel[i];
+    const int32_t id = s.cells.FindOrInsert(PackVoxel(FloorDiv(v.x(), k), FloorDiv(v.y(), k), FloorDiv(v.z(), k)), num_cells);
+    if (id == num_cells) ++num_cells;
+    s.cell_of[i] = id;
   }
-  const size_t num_kept = s.best.size();
+  s.cell_start.assign(size_t(num_cells) + 1, 0);
+  for (size_t i = 0; i < n; ++i) ++s.cell_start[s.cell_of[i] + 1];
+  for (int32_t c = 0; c < num_cells; ++c) s.cell_start[c + 1] += s.cell_start[c];
+  s.sorted.resize(n);
+  s.sorted_index.resize(n);
+  s.sorted_voxel.resize(n);
+  s.cursor.assign(s.cell_start.begin(), s.cell_start.end() - 1);
+  for (size_t i = 0; i < n; ++i) {
+    const auto& p = scan.points[s.cropped[i]];
+    const int32_t at = s.cursor[s.cell_of[i]]++;
+    s.sorted[at] = Eigen::Vector3f(p.x, p.y, p.z);
+    s.sorted_index[at] = static_cast<int32_t>(i);
+    s.sorted_voxel[at] = s.voxel[i];
+  }
 
-  // 4. PCA over each kept point's raw neighbours within the radius. Kept points are
-  //    grouped by neighbour-grid cell so each cell's 27 neighbouring cells are looked up
-  //    once for all the kept points inside it.
-  s.fits.resize(num_kept);
-  s.group_start.assign(size_t(num_cells) + 1, 0);
-  for (size_t v = 0; v < num_kept; ++v) ++s.group_start[s.cell_of[s.best[v]] + 1];
-  for (int32_t c = 0; c < num_cells; ++c) s.group_start[c + 1] += s.group_start[c];
-  s.grouped.resize(num_kept);
-  s.cursor.assign(s.group_start.begin(), s.group_start.end() - 1);
-  for (size_t v = 0; v < num_kept; ++v) s.grouped[s.cursor[s.cell_of[s.best[v]]]++] = static_cast<int32_t>(v);
+  const int32_t cap = config_.max_samples_per_cell;
+  s.thin_start.resize(size_t(num_cells) + 1);
+  s.thin_start[0] = 0;
+  for (int32_t c = 0; c < num_cells; ++c) {
+    const int32_t count = s.cell_start[c + 1] - s.cell_start[c];
+    const int32_t stride = count > cap ? (count + cap - 1) / cap : 1;
+    s.thin_start[c + 1] = s.thin_start[c] + (count + stride - 1) / stride;
+  }
+  s.thin_x.resize(s.thin_start[num_cells]);
+  s.thin_y.resize(s.thin_start[num_cells]);
+  s.thin_z.resize(s.thin_start[num_cells]);
+  tbb::parallel_for(tbb::blocked_range<int32_t>(0, num_cells, 256), [&](const tbb::blocked_range<int32_t>& r) {
+    for (int32_t c = r.begin(); c != r.end(); ++c) {
+      // Dense cells (near the sensor) are thinned evenly, every stride-th point in scan
+      // order: the covariance of a few dozen well-spread points is as good, and the
+      // neighbour sums stay bounded.
+      const int32_t begin = s.cell_start[c], count = s.cell_start[c + 1] - begin;
+      const int32_t stride = count > cap ? (count + cap - 1) / cap : 1;
+      int32_t out_i = s.thin_start[c];
+      for (int32_t i = begin; i < begin + count; i += stride, ++out_i) {
+        s.thin_x[out_i] = s.sorted[i].x();
+        s.thin_y[out_i] = s.sorted[i].y();
+        s.thin_z[out_i] = s.sorted[i].z();
+      }
+    }
+  });
 
+  // 3. Per cell, in parallel: the point nearest each nested voxel's centre (voxel
+  //    downsampling), then PCA of each kept point's raw neighbours within the radius.
+  //    The cell's 27 neighbouring cells are looked up once for all its kept points.
+  const int32_t slots = k * k * k;
+  s.kept.assign(size_t(num_cells) * slots, -1);
+  s.fits.resize(size_t(num_cells) * slots);
+  const float radius = static_cast<float>(config_.neighbour_radius_m);
   const float r2 = radius * radius;
   const int min_nb = config_.min_neighbours;
   const float min_spread = static_cast<float>(config_.min_spread_ratio);
-  const int32_t cap = config_.max_samples_per_cell;
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, num_cells, 64), [&](const tbb::blocked_range<int32_t>& range) {
-    struct Span { int32_t begin, end, stride; int8_t ox, oy, oz; };
+    struct Span { int32_t begin, end; int8_t ox, oy, oz; };
     Span spans[27];
+    float best_d2[64];
     for (int32_t cell = range.begin(); cell != range.end(); ++cell) {
-      const int32_t g0 = s.group_start[cell], g1 = s.group_start[cell + 1];
-      if (g0 == g1) continue;
-      const auto& q0 = scan.points[s.cropped[s.best[s.grouped[g0]]]];
-      const int32_t ci[3] = {VoxelCoord(q0.x, inv_cell), VoxelCoord(q0.y, inv_cell), VoxelCoord(q0.z, inv_cell)};
+      const int32_t c0 = s.cell_start[cell], c1 = s.cell_start[cell + 1];
+      const Eigen::Vector3i& v0 = s.sorted_voxel[c0];
+      const int32_t ci[3] = {FloorDiv(v0.x(), k), FloorDiv(v0.y(), k), FloorDiv(v0.z(), k)};
+      int32_t* kept = s.kept.data() + size_t(cell) * slots;
+      for (int32_t j = 0; j < slots; ++j) best_d2[j] = INFINITY;
+      for (int32_t at = c0; at < c1; ++at) {
+        const Eigen::Vector3i& v = s.sorted_voxel[at];
+        const int32_t slot = ((v.x() - ci[0] * k) * k + (v.y() - ci[1] * k)) * k + (v.z() - ci[2] * k);
+        const Eigen::Vector3f& p = s.sorted[at];
+        const float dx = p.x() - (v.x() + 0.5f) * voxel, dy = p.y() - (v.y() + 0.5f) * voxel,
+                    dz = p.z() - (v.z() + 0.5f) * voxel;
+        const float d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < best_d2[slot]) {  // strict: ties keep the earlier point of the scan
+          best_d2[slot] = d2;
+          kept[slot] = s.sorted_index[at];
+        }
+      }
+
       int num_spans = 0;
       for (int8_t ox = 0; ox < 3; ++ox)
         for (int8_t oy = 0; oy < 3; ++oy)
           for (int8_t oz = 0; oz < 3; ++oz) {
             const int32_t c = s.cells.Find(PackVoxel(ci[0] + ox - 1, ci[1] + oy - 1, ci[2] + oz - 1));
             if (c == VoxelHashIndex::kMissing) continue;
-            const int32_t begin = s.cell_start[c], end = s.cell_start[c + 1];
-            // Dense cells (near the sensor) are thinned evenly: the covariance of a few
-            // dozen well-spread points is as good, and the cost stays bounded.
-            const int32_t count = end - begin;
-            spans[num_spans++] = {begin, end, count > cap ? (count + cap - 1) / cap : 1, ox, oy, oz};
+            spans[num_spans++] = {s.thin_start[c], s.thin_start[c + 1], ox, oy, oz};
           }
-      for (int32_t g = g0; g < g1; ++g) {
-        const int32_t v = s.grouped[g];
-        const auto& q = scan.points[s.cropped[s.best[v]]];
+
+      for (int32_t slot = 0; slot < slots; ++slot) {
+        if (kept[slot] < 0) continue;
+        const auto& q = scan.points[s.cropped[kept[slot]]];
         // Squared gap from q to the neighbouring cell on each side, per axis: cells the
-        // ball cannot reach (about a quarter of the 27) are skipped.
+        // ball cannot reach are skipped.
         const float qc[3] = {q.x, q.y, q.z};
         float gap2[3][3];
         for (int a = 0; a < 3; ++a) {
-          const float below = qc[a] - ci[a] * radius, above = (ci[a] + 1) * radius - qc[a];
+          const float below = qc[a] - ci[a] * cell_size, above = (ci[a] + 1) * cell_size - qc[a];
           gap2[a][0] = below * below;
           gap2[a][1] = 0.0f;
           gap2[a][2] = above * above;
         }
         internal::NeighbourMoments m;
-        for (int k = 0; k < num_spans; ++k) {
-          const Span& sp = spans[k];
+        for (int sp_i = 0; sp_i < num_spans; ++sp_i) {
+          const Span& sp = spans[sp_i];
           if (gap2[0][sp.ox] + gap2[1][sp.oy] + gap2[2][sp.oz] > r2) continue;
-          for (int32_t i = sp.begin; i < sp.end; i += sp.stride) {
-            const Eigen::Vector3f& p = s.sorted[i];
-            const float dx = p.x() - q.x, dy = p.y() - q.y, dz = p.z() - q.z;
-            if (dx * dx + dy * dy + dz * dz <= r2) m.Add(dx, dy, dz);
-          }
+          internal::AccumulateWithinRadius(s.thin_x.data() + sp.begin, s.thin_y.data() + sp.begin,
+                                           s.thin_z.data() + sp.begin, sp.end - sp.begin, q.x, q.y, q.z, r2, &m);
         }
         internal::PlaneFit fit;
         if (m.count >= min_nb) {
@@ -192,33 +226,33 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
         } else {
           fit.score = -1.0f;
         }
-        s.fits[v] = fit;
+        s.fits[size_t(cell) * slots + slot] = fit;
       }
     }
   });
 
-  // 5. Score filter, then the best max_points by score (ties: lower index first).
+  // 4. Score filter, then the best max_points by score (ties: earlier point first).
   s.selected.clear();
   const float min_score = static_cast<float>(config_.min_score);
-  for (size_t v = 0; v < num_kept; ++v)
-    if (s.fits[v].score >= min_score) s.selected.push_back(static_cast<int32_t>(v));
+  for (size_t j = 0; j < s.kept.size(); ++j)
+    if (s.kept[j] >= 0 && s.fits[j].score >= min_score) s.selected.push_back(static_cast<int32_t>(j));
   if (s.selected.size() > size_t(config_.max_points)) {
     auto better = [&](int32_t a, int32_t b) {
-      return s.fits[a].score != s.fits[b].score ? s.fits[a].score > s.fits[b].score : s.best[a] < s.best[b];
+      return s.fits[a].score != s.fits[b].score ? s.fits[a].score > s.fits[b].score : s.kept[a] < s.kept[b];
     };
     std::nth_element(s.selected.begin(), s.selected.begin() + config_.max_points, s.selected.end(), better);
     s.selected.resize(config_.max_points);
   }
-  // Input order, for deterministic and time-ordered-ish output.
-  std::sort(s.selected.begin(), s.selected.end(), [&](int32_t a, int32_t b) { return s.best[a] < s.best[b]; });
+  // Input order: deterministic, and time-ordered when the scan is.
+  std::sort(s.selected.begin(), s.selected.end(), [&](int32_t a, int32_t b) { return s.kept[a] < s.kept[b]; });
 
   out.points.reserve(s.selected.size());
-  for (int32_t v : s.selected) {
-    const auto& p = scan.points[s.cropped[s.best[v]]];
+  for (int32_t j : s.selected) {
+    const auto& p = scan.points[s.cropped[s.kept[j]]];
     cloud::CloudPoint cp;
     cp.position = Eigen::Vector3f(p.x, p.y, p.z);
-    cp.normal = s.fits[v].normal;
-    cp.score = s.fits[v].score;
+    cp.normal = s.fits[j].normal;
+    cp.score = s.fits[j].score;
     cp.intensity = p.intensity;
     cp.dt_s = static_cast<double>(p.t);
     out.points.push_back(cp);

@@ -28,6 +28,11 @@ struct NeighbourMoments {
   }
 };
 
+// Adds every point i < count with |p_i - q|^2 <= r2 (p_i = (x[i], y[i], z[i])) to `m`,
+// four at a time with SSE where available.
+void AccumulateWithinRadius(const float* x, const float* y, const float* z, int count, float qx, float qy,
+                            float qz, float r2, NeighbourMoments* m);
+
 // Closed-form 3x3 eigen decomposition of the neighbourhood covariance.
 PlaneFit FitPlane(const NeighbourMoments& m);
 

@@ -4,6 +4,7 @@
 
 #include <Eigen/Geometry>
 #include <random>
+#include <vector>
 
 namespace whiteout::lidar::internal {
 namespace {
@@ -59,6 +60,32 @@ TEST_CASE("too few or coincident points are degenerate (score 0)") {
   NeighbourMoments same;
   for (int i = 0; i < 5; ++i) same.Add(0, 0, 0);
   CHECK(FitPlane(same).score == 0.0f);
+}
+
+}  // namespace
+}  // namespace whiteout::lidar::internal
+
+namespace whiteout::lidar::internal {
+namespace {
+
+TEST_CASE("vectorized neighbour sums match the scalar definition") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int count : {0, 1, 3, 4, 7, 33, 200}) {
+    std::vector<float> x(count), y(count), z(count);
+    for (int i = 0; i < count; ++i) x[i] = u(rng), y[i] = u(rng), z[i] = u(rng);
+    const float qx = 0.1f, qy = -0.2f, qz = 0.05f, r2 = 0.6f * 0.6f;
+    NeighbourMoments fast, ref;
+    AccumulateWithinRadius(x.data(), y.data(), z.data(), count, qx, qy, qz, r2, &fast);
+    for (int i = 0; i < count; ++i) {
+      const float dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
+      if (dx * dx + dy * dy + dz * dz <= r2) ref.Add(dx, dy, dz);
+    }
+    CHECK(fast.count == ref.count);
+    CHECK(fast.sx == doctest::Approx(ref.sx).epsilon(1e-5));
+    CHECK(fast.sxy == doctest::Approx(ref.sxy).epsilon(1e-5));
+    CHECK(fast.szz == doctest::Approx(ref.szz).epsilon(1e-5));
+  }
 }
 
 }  // namespace
