@@ -21,7 +21,7 @@ struct RadarConfig {
   double fan_max_elevation_deg = 8.0;
   double fan_fwhm_deg = 14.0;          // elevation gain falls off across the fan
   int rays_azimuth = 3;                // rays across the beam (jittered per azimuth)
-  int rays_elevation = 5;              // rays across the fan (jittered per azimuth)
+  int rays_elevation = 8;              // rays across the fan (jittered per azimuth)
   int max_hits_per_ray = 4;            // surfaces summed along each ray
 
   // Signal chain. Powers are relative to the receiver noise floor.

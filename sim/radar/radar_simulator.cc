@@ -102,7 +102,7 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
 
   // Sweep-wide draws: the smooth ambient noise grid (value noise in dB).
   internal::FastRandom sweep_rng(seed, AzimuthSalt(kSaltSweep, stamp_us, 0));
-  constexpr int kAmbAz = 16, kAmbBins = 64;
+  constexpr int kAmbAz = 8, kAmbBins = 192;
   const int grid_az = (M + kAmbAz - 1) / kAmbAz;
   const int grid_r = N / kAmbBins + 2;
   std::vector<float> ambient_grid(size_t(grid_az) * grid_r);

@@ -24,6 +24,7 @@ cc_test(
     srcs = ["simulated_sequence_test.cc"],
     deps = [
         ":sequence",
+        "//sensors/radar",
         "//sensors/sequence:boreas_folder",
         "//sensors/sequence:write_sequence",
         "//tests/support:shared_data",

@@ -2,10 +2,12 @@
 
 #include <doctest/doctest.h>
 
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 
+#include "sensors/radar/radar_detect.h"
 #include "sensors/sequence/boreas_folder.h"
 #include "sensors/sequence/write_sequence.h"
 #include "tests/support/shared_data.h"
@@ -113,6 +115,61 @@ TEST_CASE("ground truth is exactly the pose each frame was rendered with") {
   }
   REQUIRE(n > 20);
   CHECK(on_ground > 0.8 * n);
+}
+
+TEST_CASE("radar targets found by the real detector sit on the World's surfaces") {
+  // End to end through the reader-side conventions: azimuth direction (x = r cos, y = r sin
+  // in the radar frame), per-azimuth times, the radar extrinsic and the Doppler sign.
+  auto seq = SimulatedSequence::Create(ShortRoute(), SmallOptions(4));
+  REQUIRE(seq.ok());
+  const SimulatedSequence& s = **seq;
+  const Route& r = s.route();
+  auto scan = s.Radar(1);
+  REQUIRE(scan.ok());
+  radar::RadarDetectConfig det;
+  det.min_range_m = 5.0;
+  det.max_range_m = 60.0;
+  auto targets = radar::DetectRadarTargets(*scan, det);
+  REQUIRE(targets.ok());
+  REQUIRE(targets->size() > 50);
+  int n = 0, on_surface = 0;
+  for (const auto& p : targets->points) {
+    // Strong targets only (about 20 dB over the noise floor): weak detections include BFAR
+    // false alarms on speckled noise and ground returns of the downward part of the fan.
+    if (p.intensity < 0.3f) continue;
+    const int64_t t = scan->stamp_us + int64_t(std::llround(p.dt_s * 1e6));
+    const SensorState st = r.trajectory.StateAt(t, r.T_lidar_radar());
+    const geometry::SE3 T_local_radar = s.T_local_enu() * st.T_enu_sensor;
+    const Eigen::Vector3d a_radar = p.position.cast<double>().normalized();
+    const Eigen::Vector3d a_local = T_local_radar.Rotation() * a_radar;
+    const double range = p.position.norm();
+    // Is there a surface at that range (plus the Doppler shift) anywhere in the vertical
+    // fan of that azimuth? Low objects (cars, hedges, curbs) are seen only by the
+    // downward rays; foliage lets later surfaces through.
+    const double doppler = 0.049 * st.velocity_enu.dot(a_local);
+    const double az = std::atan2(a_radar.y(), a_radar.x());
+    bool found = false;
+    for (double e_deg = -12; e_deg <= 8 && !found; e_deg += 0.5) {
+      const double e = e_deg * M_PI / 180;
+      const Eigen::Vector3d d_radar(std::cos(az) * std::cos(e), std::sin(az) * std::cos(e), -std::sin(e));
+      const Eigen::Vector3f d = (T_local_radar.Rotation() * d_radar).cast<float>();
+      std::array<SurfaceHit, 4> hits;
+      const int k = s.world().AllHits(T_local_radar.Translation().cast<float>(), d, 100.0f, hits);
+      for (int h = 0; h < k; ++h) {
+        // Not the road: at some elevation the ground lies at almost any range.
+        if (s.world().objects()[hits[h].geometry_id].kind == ObjectKind::kGround) continue;
+        if (std::abs(range - (hits[h].range_m + doppler)) < 0.5) found = true;
+      }
+    }
+    ++n;
+    if (found) ++on_surface;
+  }
+  MESSAGE(on_surface, " of ", n, " strong BFAR targets within 0.5 m of a surface in their beam");
+  // The rest: double-bounce ghosts and range sidelobes of the strongest returns.
+  REQUIRE(n > 20);
+  // Measured 198 of 216 (92 %); with the azimuth mirrored (a sign error in the angle
+  // convention) it falls to 32 %.
+  CHECK(on_surface > 0.8 * n);
 }
 
 TEST_CASE("written to disk and read back it is the same sequence; the folder passes the readers") {
