@@ -40,6 +40,8 @@ cc_library(
         "//core/base:result",
         "//core/estimation:wnoa_trajectory",
         "//core/geometry",
+        "//eval/internal:block_tridiagonal",
+        "@eigen",
         "@fmt",
     ],
 )
@@ -48,7 +50,11 @@ cc_test(
     name = "trajectory_interpolation_test",
     size = "small",
     srcs = ["trajectory_interpolation_test.cc"],
-    deps = [":trajectory_interpolation", "//third_party:doctest_main"],
+    deps = [
+        ":trajectory_interpolation",
+        "//core/estimation:wnoa_trajectory",
+        "//third_party:doctest_main",
+    ],
 )
 
 # KITTI-style drift over 100..800 m segments, SE(3) and SE(2).

@@ -38,7 +38,9 @@ Result<SequenceOdometryResult> EvaluateOdometrySequence(std::span<const StampedP
     const auto it = std::lower_bound(pred.begin(), pred.end(), g.t_us, before);
     if (it == pred.end() || it->t_us != g.t_us) ++r.num_interpolated;
   }
-  auto T_pred = InterpolatePoses(pred, times, options.max_extrapolation_s);
+  InterpolationOptions interpolation;
+  interpolation.max_extrapolation_s = options.max_extrapolation_s;
+  auto T_pred = InterpolatePoses(pred, times, interpolation);
   if (!T_pred.ok()) return Error{"predictions at ground-truth times: " + T_pred.error().message};
   const auto dist = TrajectoryDistances_m(T_gt);
   r.path_length_m = dist.back();

@@ -128,8 +128,8 @@ TEST_CASE("predictions at half the ground-truth rate are interpolated to its sta
           r->error.r_err_deg_per_100m(), " deg/100m");
   CHECK(r->num_interpolated == gt.size() / 2);
   CHECK(r->num_predictions == (gt.size() + 1) / 2);
-  CHECK(r->error.t_err_percent < 0.005);  // measured 0.0003 %
-  CHECK(r->error.r_err_deg_per_100m() < 0.02);  // measured 0.0128
+  CHECK(r->error.t_err_percent < 0.005);  // measured 0.0002 %
+  CHECK(r->error.r_err_deg_per_100m() < 0.02);  // measured 0.0124
 }
 
 TEST_CASE("benchmark = mean over sequences; file name suffixes are ignored") {

@@ -6,6 +6,7 @@
 #include <cstdlib>
 
 #include "core/estimation/wnoa_trajectory.h"
+#include "eval/internal/block_tridiagonal.h"
 
 namespace whiteout::eval {
 namespace {
@@ -21,6 +22,8 @@ Vector6d Difference(const StampedPose& from, const StampedPose& to) {
 }
 
 }  // namespace
+
+Vector6d DevkitQcDiagonal() { return (Vector6d() << 0.1, 1.0, 0.1, 0.01, 0.01, 0.1).finished(); }
 
 std::vector<Vector6d> FiniteDifferenceVelocities(std::span<const StampedPose> knots) {
   const size_t n = knots.size();
@@ -39,6 +42,37 @@ std::vector<Vector6d> FiniteDifferenceVelocities(std::span<const StampedPose> kn
   return w;
 }
 
+Result<std::vector<Vector6d>> SmoothedWnoaVelocities(std::span<const StampedPose> knots,
+                                                     const Vector6d& qc_diagonal) {
+  const size_t n = knots.size();
+  if (n < 2) return std::vector<Vector6d>(n, Vector6d::Zero());
+  if ((qc_diagonal.array() <= 0.0).any()) return Error{"Qc must be positive"};
+  using internal::Matrix6;
+  std::vector<Matrix6> D(n, Matrix6::Zero()), U(n - 1);
+  std::vector<Vector6d> rhs(n, Vector6d::Zero());
+  const geometry::Matrix6d Qc = qc_diagonal.asDiagonal();
+  Eigen::Matrix<double, 12, 6> A, B;
+  for (size_t k = 0; k + 1 < n; ++k) {
+    const double dt = Seconds(knots[k + 1].t_us - knots[k].t_us);
+    const Vector6d xi = (knots[k + 1].T_vi * knots[k].T_vi.Inverse()).Log();
+    // e = c + A w_k + B w_k+1, c = [xi; 0].
+    A << -dt * Matrix6::Identity(), -Matrix6::Identity();
+    B << Matrix6::Zero(), SE3::LeftJacobianInverse(xi);
+    const estimation::Matrix12d W = estimation::WnoaInformation(Qc, dt);
+    const Eigen::Matrix<double, 6, 12> AtW = A.transpose() * W;
+    const Eigen::Matrix<double, 6, 12> BtW = B.transpose() * W;
+    D[k] += AtW * A;
+    D[k + 1] += BtW * B;
+    U[k] = AtW * B;
+    // Only the top half of c is non-zero.
+    rhs[k] -= AtW.leftCols<6>() * xi;
+    rhs[k + 1] -= BtW.leftCols<6>() * xi;
+  }
+  auto w = internal::SolveBlockTridiagonal(D, U, rhs);
+  if (!w.ok()) return Error{"WNOA velocity smoothing: " + w.error().message};
+  return std::move(*w);
+}
+
 SE3 InterpolateWnoa(const StampedPose& a, const Vector6d& w_a, const StampedPose& b,
                     const Vector6d& w_b, int64_t t_us) {
   if (t_us == a.t_us) return a.T_vi;
@@ -50,7 +84,8 @@ SE3 InterpolateWnoa(const StampedPose& a, const Vector6d& w_a, const StampedPose
 
 Result<std::vector<SE3>> InterpolatePoses(std::span<const StampedPose> knots,
                                           std::span<const int64_t> query_t_us,
-                                          double max_extrapolation_s) {
+                                          const InterpolationOptions& options) {
+  const double max_extrapolation_s = options.max_extrapolation_s;
   if (knots.empty()) return Error{"no poses to interpolate"};
   for (size_t k = 1; k < knots.size(); ++k) {
     if (knots[k].t_us <= knots[k - 1].t_us) {
@@ -58,7 +93,14 @@ Result<std::vector<SE3>> InterpolatePoses(std::span<const StampedPose> knots,
                                knots[k].t_us, knots[k - 1].t_us)};
     }
   }
-  const std::vector<Vector6d> w = FiniteDifferenceVelocities(knots);
+  std::vector<Vector6d> w;
+  if (options.velocities == KnotVelocities::kSmoothed) {
+    auto smoothed = SmoothedWnoaVelocities(knots, options.qc_diagonal);
+    if (!smoothed.ok()) return smoothed.error();
+    w = std::move(*smoothed);
+  } else {
+    w = FiniteDifferenceVelocities(knots);
+  }
   const auto max_extra_us = static_cast<int64_t>(max_extrapolation_s * 1e6);
   const auto before = [](const StampedPose& p, int64_t t) { return p.t_us < t; };
 

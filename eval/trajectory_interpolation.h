@@ -18,8 +18,29 @@
 
 namespace whiteout::eval {
 
-// Body-centric velocities w_k (T_vi-dot = w^ T_vi) at every knot, [v; omega].
+// The devkit's WNOA power spectral density, diag(0.1, 1.0, 0.1, 0.01, 0.01, 0.1)
+// (applanix frame: x right, y forward, z up).
+geometry::Vector6d DevkitQcDiagonal();
+
+// Body-centric velocities w_k (T_vi-dot = w^ T_vi) at every knot, [v; omega], from
+// finite differences in the Lie algebra (central where both neighbours exist).
 std::vector<geometry::Vector6d> FiniteDifferenceVelocities(std::span<const StampedPose> knots);
+
+// The velocities minimising sum_k e_k^T Q_k^-1 e_k with the poses locked, where
+// e_k = [Log(T_k+1 inv(T_k)) - dt w_k; J^-1 w_k+1 - w_k] (the WNOA prior). e_k is linear
+// in the velocities, so this is one block-tridiagonal solve (the devkit's Gauss-Newton
+// converges to the same point).
+Result<std::vector<geometry::Vector6d>> SmoothedWnoaVelocities(
+    std::span<const StampedPose> knots, const geometry::Vector6d& qc_diagonal);
+
+enum class KnotVelocities { kSmoothed, kFiniteDifference };
+
+struct InterpolationOptions {
+  KnotVelocities velocities = KnotVelocities::kSmoothed;
+  geometry::Vector6d qc_diagonal = DevkitQcDiagonal();
+  // Queries this far outside the knots are extrapolated; further out is an error.
+  double max_extrapolation_s = 1.0;
+};
 
 // One pose at query time t_us between knots a and b (a.t_us <= t_us <= b.t_us).
 geometry::SE3 InterpolateWnoa(const StampedPose& a, const geometry::Vector6d& w_a,
@@ -31,6 +52,6 @@ geometry::SE3 InterpolateWnoa(const StampedPose& a, const geometry::Vector6d& w_
 // knot's velocity; further out is an error naming the query time.
 Result<std::vector<geometry::SE3>> InterpolatePoses(std::span<const StampedPose> knots,
                                                      std::span<const int64_t> query_t_us,
-                                                     double max_extrapolation_s = 1.0);
+                                                     const InterpolationOptions& options = {});
 
 }  // namespace whiteout::eval

@@ -13,3 +13,17 @@ cc_test(
     srcs = ["text_fields_test.cc"],
     deps = [":text_fields", "//third_party:doctest_main"],
 )
+
+cc_library(
+    name = "block_tridiagonal",
+    srcs = ["block_tridiagonal.cc"],
+    hdrs = ["block_tridiagonal.h"],
+    deps = ["//core/base:result", "@eigen"],
+)
+
+cc_test(
+    name = "block_tridiagonal_test",
+    size = "small",
+    srcs = ["block_tridiagonal_test.cc"],
+    deps = [":block_tridiagonal", "//third_party:doctest_main"],
+)
