@@ -115,6 +115,30 @@ TEST_CASE("voxel downsampling keeps the raw point nearest each voxel centre") {
   CHECK(matched == nearest.size());
 }
 
+TEST_CASE("the kept set does not depend on the neighbourhood radius (voxels nest in any cell size)") {
+  std::mt19937 rng(8);
+  LidarScan scan;
+  AddPlanePatch(&scan, {-4.0f, 2.0f, -1.0f}, Eigen::Vector3f(0.2f, -0.1f, 1.0f).normalized(), 1.5f, 0.03f, 0.002f, rng);
+  std::vector<std::vector<Eigen::Vector3f>> kept;
+  for (double radius : {0.3, 0.45, 0.6, 1.0}) {  // cells of 1, 2, 2 and 4 voxels
+    LidarPreprocessConfig c = KeepAll();
+    c.neighbour_radius_m = radius;
+    auto cloud = PreprocessLidar(scan, c);
+    REQUIRE(cloud.ok());
+    std::vector<Eigen::Vector3f> positions;
+    for (const auto& p : cloud->points) {
+      positions.push_back(p.position);
+      CHECK(p.score > 0.99f);
+    }
+    kept.push_back(positions);
+  }
+  REQUIRE(kept[0].size() > 50);
+  for (size_t i = 1; i < kept.size(); ++i) CHECK(kept[i] == kept[0]);
+  LidarPreprocessConfig too_wide;
+  too_wide.neighbour_radius_m = 1.5;  // more than 4 voxels
+  CHECK_FALSE(PreprocessLidar(scan, too_wide).ok());
+}
+
 TEST_CASE("each kept point carries its own timestamp and intensity") {
   std::mt19937 rng(4);
   LidarScan scan;
