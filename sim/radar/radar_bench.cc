@@ -1,6 +1,7 @@
 // Radar sweeps per second over a procedural World along a synthetic street, full Boreas
 // resolution (400 x 3360), on all cores. `whiteout bench` runs it.
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <memory>
 
@@ -44,15 +45,17 @@ int main() {
   const int n = std::min<int>(24, route->radar_times_us.size());
   sim->Simulate(scene, motion, route->radar_times_us[0], 1);  // warm-up
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   size_t checksum = 0;
   for (int i = 0; i < n; ++i) {
     const auto scan = sim->Simulate(scene, motion, route->radar_times_us[i], 1);
     checksum += scan.power[scan.power.size() / 2 + i];
   }
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("radar_bench: %d sweeps of 400 x 3360 (%d rays/azimuth) in %.2f s: %.2f sweeps/s "
-              "(world: %zu triangles, built in %.2f s; checksum %zu)\n",
-              n, sim->config().rays_azimuth * sim->config().rays_elevation, s, n / s,
+  const double cpu_ms = 1000.0 * double(std::clock() - c0) / CLOCKS_PER_SEC / n;
+  std::printf("radar_bench: %d sweeps of 400 x 3360 (%d rays/azimuth) in %.2f s: %.2f sweeps/s, %.0f ms CPU "
+              "a sweep (world: %zu triangles, built in %.2f s; checksum %zu)\n",
+              n, sim->config().rays_azimuth * sim->config().rays_elevation, s, n / s, cpu_ms,
               (*world)->num_triangles(), build_s, checksum);
   return 0;
 }
