@@ -31,6 +31,7 @@ cc_binary(
     deps = [
         ":lidar",
         "//sensors/boreas:pose_csv",
+        "//sim/weather",
         "//sim/world",
     ],
 )

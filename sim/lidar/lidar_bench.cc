@@ -8,6 +8,7 @@
 
 #include "sensors/boreas/pose_csv.h"
 #include "sim/lidar/lidar_simulator.h"
+#include "sim/weather/weather.h"
 #include "sim/world/world.h"
 
 namespace {
@@ -56,15 +57,25 @@ int main(int argc, char** argv) {
   };
   struct Case {
     const char* name;
-    sim::Weather weather;
+    const char* weather;
+    const char* blocked;
   };
-  sim::Weather snow;
-  snow.snow_mm_h = 2.5;
-  const Case cases[] = {{"clear", {}}, {"snow 2.5 mm/h", snow}};
+  const Case cases[] = {{"clear", "clear", nullptr},
+                        {"snow 0.5 mm/h", "snow:0.5", nullptr},
+                        {"snow 2.5 mm/h", "snow:2.5", nullptr},
+                        {"snow 10 mm/h", "snow:10", nullptr},
+                        {"rain 10 mm/h", "rain:10", nullptr},
+                        {"fog alpha 0.03", "fog:0.03", nullptr},
+                        {"clear, 90 deg blocked", "clear", "45:90"}};
   const int kSweeps = 40;
   for (const Case& c : cases) {
     sim::LidarConfig lc;
-    lc.weather = c.weather;
+    lc.weather = *sim::ParseWeather(c.weather);
+    if (c.blocked) {
+      const auto b = *sim::ParseBlockedSector(c.blocked);
+      lc.weather.blocked_from_deg = b.from_deg;
+      lc.weather.blocked_width_deg = b.width_deg;
+    }
     sim::LidarSimulator lidar(**world, lc);
     size_t points = 0, particle = 0, near5 = 0;
     std::vector<sim::LidarEchoSource> src;
@@ -82,7 +93,7 @@ int main(int argc, char** argv) {
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("lidar_bench %s: %d sweeps in %.2f s = %.1f sweeps/s, %.0f points/sweep "
-                "(%.0f from particles, %.0f%% of them within 5 m; world %zu triangles)\n",
+                "(%.0f from particles/fog, %.0f%% of them within 5 m; world %zu triangles)\n",
                 c.name, kSweeps, s, kSweeps / s, double(points) / kSweeps,
                 double(particle) / kSweeps, particle ? 100.0 * near5 / particle : 0.0,
                 (*world)->num_triangles());
