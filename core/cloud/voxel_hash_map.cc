@@ -15,6 +15,7 @@ VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
 void VoxelHashMap::Reserve(size_t num_voxels) {
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   points_.reserve(num_voxels * cap);
+  positions_.reserve(num_voxels * cap);
   counts_.reserve(num_voxels);
   block_keys_.reserve(num_voxels);
   size_t want = 1024;
@@ -24,6 +25,7 @@ void VoxelHashMap::Reserve(size_t num_voxels) {
 
 void VoxelHashMap::Clear() {
   points_.clear();
+  positions_.clear();
   counts_.clear();
   block_keys_.clear();
   num_points_ = 0;
@@ -34,23 +36,6 @@ VoxelHashMap::Key VoxelHashMap::KeyOf(const Eigen::Vector3f& p) const {
   return {static_cast<int32_t>(std::floor(p.x() * inv_voxel_)),
           static_cast<int32_t>(std::floor(p.y() * inv_voxel_)),
           static_cast<int32_t>(std::floor(p.z() * inv_voxel_))};
-}
-
-uint64_t VoxelHashMap::Hash(const Key& k) {
-  // Teschner et al. spatial hash, then a multiplicative mix so low bits are usable.
-  const uint64_t h = (static_cast<uint64_t>(static_cast<uint32_t>(k.x)) * 73856093u) ^
-                     (static_cast<uint64_t>(static_cast<uint32_t>(k.y)) * 19349669u) ^
-                     (static_cast<uint64_t>(static_cast<uint32_t>(k.z)) * 83492791u);
-  return h * 0x9E3779B97F4A7C15ull >> 17;
-}
-
-int32_t VoxelHashMap::Find(const Key& k) const {
-  const size_t mask = slots_.size() - 1;
-  for (size_t i = Hash(k) & mask;; i = (i + 1) & mask) {
-    const Slot& s = slots_[i];
-    if (s.block < 0) return -1;
-    if (s.key == k) return s.block;
-  }
 }
 
 int32_t VoxelHashMap::FindOrInsert(const Key& k) {
@@ -67,6 +52,7 @@ int32_t VoxelHashMap::FindOrInsert(const Key& k) {
     counts_.push_back(0);
     block_keys_.push_back(k);
     points_.resize(points_.size() + static_cast<size_t>(config_.max_points_per_voxel));
+    positions_.resize(points_.size());
     return s.block;
   }
 }
@@ -93,6 +79,7 @@ bool VoxelHashMap::Add(const MapPoint& p) {
     for (int i = 0; i < count; ++i)
       if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
   }
+  positions_[static_cast<size_t>(b) * cap + static_cast<size_t>(count)] = p.position;
   block[count++] = p;
   ++num_points_;
   return true;
@@ -113,6 +100,8 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
       counts_[kept] = counts_[b];
       std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
                   points_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
+      std::copy_n(positions_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
+                  positions_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
     }
     num_points_ += static_cast<size_t>(counts_[kept]);
     ++kept;
@@ -120,6 +109,7 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
   block_keys_.resize(kept);
   counts_.resize(kept);
   points_.resize(kept * cap);
+  positions_.resize(kept * cap);
   Rehash(slots_.size());
 }
 
@@ -141,15 +131,18 @@ VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q,
   auto scan_voxel = [&](int32_t dx, int32_t dy, int32_t dz) {
     const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
     if (b < 0) return;
-    const MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+    const size_t first = static_cast<size_t>(b) * cap;
+    const Eigen::Vector3f* pos = &positions_[first];
     const int32_t n = counts_[static_cast<size_t>(b)];
+    int32_t hit = -1;
     for (int32_t i = 0; i < n; ++i) {
-      const float d = (block[i].position - q).squaredNorm();
+      const float d = (pos[i] - q).squaredNorm();
       if (d <= best_sq) {
         best_sq = d;
-        best.point = &block[i];
+        hit = i;
       }
     }
+    if (hit >= 0) best.point = &points_[first + static_cast<size_t>(hit)];
   };
   // The query's own voxel first; a neighbour is skipped once it cannot hold anything
   // closer than the best so far.

@@ -69,8 +69,21 @@ class VoxelHashMap {
   };
 
   Key KeyOf(const Eigen::Vector3f& p) const;
-  static uint64_t Hash(const Key& k);
-  int32_t Find(const Key& k) const;
+  static uint64_t Hash(const Key& k) {
+    // Teschner et al. spatial hash, then a multiplicative mix so low bits are usable.
+    const uint64_t h = (static_cast<uint64_t>(static_cast<uint32_t>(k.x)) * 73856093u) ^
+                       (static_cast<uint64_t>(static_cast<uint32_t>(k.y)) * 19349669u) ^
+                       (static_cast<uint64_t>(static_cast<uint32_t>(k.z)) * 83492791u);
+    return h * 0x9E3779B97F4A7C15ull >> 17;
+  }
+  int32_t Find(const Key& k) const {
+    const size_t mask = slots_.size() - 1;
+    for (size_t i = Hash(k) & mask;; i = (i + 1) & mask) {
+      const Slot& s = slots_[i];
+      if (s.block < 0) return -1;
+      if (s.key == k) return s.block;
+    }
+  }
   int32_t FindOrInsert(const Key& k);
   void Rehash(size_t num_slots);
 
@@ -78,6 +91,7 @@ class VoxelHashMap {
   float inv_voxel_;
   std::vector<Slot> slots_;        // size is a power of two, load <= 1/2
   std::vector<MapPoint> points_;   // block b holds points_[b*cap, b*cap + counts_[b])
+  std::vector<Eigen::Vector3f> positions_;  // the same positions, packed for the NN scan
   std::vector<int32_t> counts_;
   std::vector<Key> block_keys_;
   size_t num_points_ = 0;

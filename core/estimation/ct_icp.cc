@@ -45,6 +45,21 @@ struct GroupContext {
   const std::vector<Matrix6x12d>& dw_dx;
 };
 
+// Lower triangle of H += a u u^T and of H += a J^T J (3 x 12 J); Run mirrors it at the end.
+inline void AddLowerRank1(Matrix12d* H, const Vector12d& u, double a) {
+  for (int col = 0; col < 12; ++col) {
+    const double uc = a * u[col];
+    for (int row = col; row < 12; ++row) (*H)(row, col) += u[row] * uc;
+  }
+}
+
+inline void AddLowerJtJ(Matrix12d* H, const Eigen::Matrix<double, 3, 12>& J, double a) {
+  for (int col = 0; col < 12; ++col) {
+    const Eigen::Vector3d jc = a * J.col(col);
+    for (int row = col; row < 12; ++row) (*H)(row, col) += J.col(row).dot(jc);
+  }
+}
+
 // Sums the measurement terms of time groups [u_begin, u_end). Within a group the Jacobian
 // w.r.t. the state factors as J_j = B_j D_u with B_j = [de/dT(t_u)] (L = 6) or
 // [de/dT(t_u), de/dw(t_u)] (L = 12, Doppler), so B^T W B is summed per group and mapped
@@ -94,7 +109,23 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
       B.template middleCols<3>(3) = -C_kr * geometry::Hat(q);
       if constexpr (L == 12) B.template rightCols<6>() = -(C_kr * c.C_rs) * ddq_dw;
       if (single) {  // a lone point: mapping through D directly is cheaper
-        acc->ne.Add(B * D, e, W, weight);
+        const Eigen::Matrix<double, 3, 12> J = B * D;
+        if (c.p2plane) {
+          // W = s n n^T + floor I: a rank-1 and a scaled J^T J update.
+          const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+          const double s_w = weight * static_cast<double>(nn.point->score);
+          const Vector12d un = J.transpose() * nrm;
+          AddLowerRank1(&acc->ne.H, un, s_w);
+          AddLowerJtJ(&acc->ne.H, J, weight * c.config.info_floor);
+          acc->ne.b.noalias() += (s_w * nrm.dot(e)) * un;
+          acc->ne.b.noalias() += (weight * c.config.info_floor) * (J.transpose() * e);
+        } else {
+          const double a = weight * c.config.point_to_point_info;
+          AddLowerJtJ(&acc->ne.H, J, a);
+          acc->ne.b.noalias() += a * (J.transpose() * e);
+        }
+        acc->ne.cost += 0.5 * weight * e.dot(W * e);
+        ++acc->ne.num_residuals;
         ++acc->matched;
         continue;
       }
@@ -241,6 +272,8 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
                    std::to_string(config_.min_matched_points) + ")"};
 
     NormalEquations<12> ne = acc.ne;
+    // Lone points only filled the lower triangle (groups add full blocks): mirror it.
+    ne.H = ne.H.selfadjointView<Eigen::Lower>();
     const WnoaPriorError prior = EvaluateWnoaPrior(pb.previous, cur);
     ne.Add(prior.J2, prior.e, prior_info);
     const auto dx = ne.Solve(free, &result.covariance, config_.locked_dim_variance);
