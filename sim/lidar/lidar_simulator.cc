@@ -62,6 +62,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
   const float min_range = static_cast<float>(config_.min_range_m);
   const bool particles = config_.weather.snow_mm_h > 0 || config_.weather.rain_mm_h > 0;
   const bool fog = config_.weather.fog_alpha > 0;
+  const double strong_ratio = std::exp(11.5 * config_.detection_softness);
 
   tbb::parallel_for(tbb::blocked_range<int>(0, n_fire, 8), [&](const tbb::blocked_range<int>& br) {
     for (int k = br.begin(); k != br.end(); ++k) {
@@ -116,8 +117,14 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
           const double power = rho * cos_f * (retro ? config_.retroreflector_gain : 1.0) *
                                weather_model_.Transmission(r) / (r * r);
           // Soft threshold: detection probability is logistic in ln(power / P_det).
-          const double x = std::log(std::max(power, 1e-300) / p_det) / config_.detection_softness;
-          if (rng.Uniform() < 1.0 / (1.0 + std::exp(-x))) {
+          // (Far above the threshold, p > 1 - 1e-5: no draw needed.)
+          const double ratio = power / p_det;
+          bool detected = ratio > strong_ratio;
+          if (!detected) {
+            const double x = std::log(std::max(ratio, 1e-300)) / config_.detection_softness;
+            detected = rng.Uniform() < 1.0 / (1.0 + std::exp(-x));
+          }
+          if (detected) {
             have = true;
             best_power = power;
             best_range = r;

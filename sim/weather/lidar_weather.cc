@@ -32,12 +32,16 @@ LidarWeatherModel::LidarWeatherModel(const Weather& weather, const LidarOptics& 
     const size_t n = static_cast<size_t>(kParticleMaxRangeM / kGridStepM) + 1;
     cumulative_.assign(n, 0.0);
     population_rate_.assign(populations_.size(), std::vector<double>(n, 0.0));
+    population_dmin_mm_.assign(populations_.size(), std::vector<double>(n, 1e30));
+    gain_.assign(n, 0.0);
     for (size_t i = 1; i < n; ++i) {
       const double r = (i - 0.5) * kGridStepM;
+      gain_[i] = Overlap(r) * Transmission(r);
       double rate = 0;
       for (size_t k = 0; k < populations_.size(); ++k) {
         const Population& p = populations_[k];
         const double dmin = MinDiameterMm(p, r);
+        population_dmin_mm_[k][i] = dmin;
         double frac = 0;
         if (dmin < p.max_diameter_mm) {
           frac = std::exp(-p.lambda_per_mm * dmin) - std::exp(-p.lambda_per_mm * p.max_diameter_mm);
@@ -62,6 +66,7 @@ LidarWeatherModel::LidarWeatherModel(const Weather& weather, const LidarOptics& 
 }
 
 double LidarWeatherModel::Transmission(double range_m) const {
+  if (alpha_ <= 0) return 1.0;
   return std::exp(-2.0 * alpha_ * range_m);
 }
 
@@ -78,12 +83,6 @@ double LidarWeatherModel::MinDiameterMm(const Population& p, double r) const {
   if (g <= 0) return 1e30;
   // rho * (D/2w)^2 * g / r^2 >= P_det  ->  D >= 2 w r sqrt(P_det / g).
   return 2.0 * BeamRadius(r) * r * std::sqrt(detection_power_ / g) * 1e3;
-}
-
-double LidarWeatherModel::EchoPower(const Population& p, double d_mm, double r) const {
-  const double w = BeamRadius(r);
-  const double cover = std::min(1.0, std::pow(d_mm * 1e-3 / (2 * w), 2));
-  return p.albedo * cover * Overlap(r) * Transmission(r) / (r * r);
 }
 
 double LidarWeatherModel::ExpectedDetectableParticles(double range_m) const {
@@ -116,12 +115,16 @@ std::optional<ParticleEcho> LidarWeatherModel::StrongestParticle(Rng& rng,
       while (k + 1 < populations_.size() && u > population_rate_[k][i]) u -= population_rate_[k++][i];
     }
     const Population& p = populations_[k];
-    const double dmin = MinDiameterMm(p, r);
+    // Per-cell tables (the cell's centre range stands for the whole 5 cm cell).
+    const double dmin = population_dmin_mm_[k][i];
     const double span = p.max_diameter_mm - dmin;
     if (span <= 0) continue;
     const double d = dmin - std::log(1.0 - rng.Uniform() * (1.0 - std::exp(-p.lambda_per_mm * span))) /
                                 p.lambda_per_mm;
-    const double power = EchoPower(p, d, r);
+    const double rc = (i - 0.5) * kGridStepM;
+    const double w = BeamRadius(rc);
+    const double cover = std::min(1.0, (d * 1e-3) * (d * 1e-3) / (4 * w * w));
+    const double power = p.albedo * cover * gain_[i] / (rc * rc);
     if (!best || power > best->power) best = ParticleEcho{r, power};
   }
   return best;

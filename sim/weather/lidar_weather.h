@@ -70,7 +70,6 @@ class LidarWeatherModel {
   }
   // Smallest diameter (mm) detectable at range r for a population.
   double MinDiameterMm(const Population& p, double r) const;
-  double EchoPower(const Population& p, double d_mm, double r) const;
 
   Weather weather_;
   LidarOptics optics_;
@@ -84,6 +83,8 @@ class LidarWeatherModel {
   static constexpr double kParticleMaxRangeM = 40.0;
   std::vector<double> cumulative_;
   std::vector<std::vector<double>> population_rate_;
+  std::vector<std::vector<double>> population_dmin_mm_;  // detectable minimum per cell
+  std::vector<double> gain_;                              // overlap * transmission per cell
   // Fog volume echo.
   double fog_beta_ = 0;
   double fog_peak_range_m_ = 0;

@@ -41,12 +41,16 @@ class Rng {
   int UniformInt(int lo, int hi_inclusive) {
     return lo + static_cast<int>(Uniform() * (hi_inclusive - lo + 1));
   }
-  // Standard normal (Box-Muller; the second value is discarded to keep the state simple).
+  // Standard normal (Marsaglia's polar method; the second value is discarded to keep the
+  // state simple).
   double Normal() {
-    double u1 = Uniform();
-    if (u1 < 1e-300) u1 = 1e-300;
-    const double u2 = Uniform();
-    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+    double x, y, s;
+    do {
+      x = 2.0 * Uniform() - 1.0;
+      y = 2.0 * Uniform() - 1.0;
+      s = x * x + y * y;
+    } while (s >= 1.0 || s == 0.0);
+    return x * std::sqrt(-2.0 * std::log(s) / s);
   }
   double Exponential(double rate) {
     return -std::log(1.0 - Uniform()) / rate;
