@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <string>
 
 #include "sim/lidar/alpha_prime.h"
 #include "sim/world/materials.h"
@@ -13,9 +14,41 @@
 
 namespace whiteout::sim {
 
+Status ValidateLidarConfig(const LidarConfig& c) {
+  auto bad = [](const std::string& what) { return Status(Error{"lidar config: " + what}); };
+  if (!(c.rotation_hz > 0 && c.rotation_hz <= 100)) return bad("rotation_hz must be in (0, 100]");
+  if (c.firings_per_revolution < 1 || c.firings_per_revolution > 100000) {
+    return bad("firings_per_revolution must be in [1, 100000]");
+  }
+  if (!(c.range_noise_m >= 0 && c.range_noise_m < 10)) return bad("range_noise_m must be in [0, 10)");
+  if (!(c.min_range_m >= 0 && c.max_range_m > c.min_range_m && c.max_range_m <= 2000)) {
+    return bad("need 0 <= min_range_m < max_range_m <= 2000");
+  }
+  if (!(c.range_at_10_percent_m > 0)) return bad("range_at_10_percent_m must be positive");
+  if (!(c.detection_softness > 0)) return bad("detection_softness must be positive");
+  if (!(c.retroreflector_gain >= 1)) return bad("retroreflector_gain must be >= 1");
+  if (!(c.intensity_noise >= 0)) return bad("intensity_noise must be >= 0");
+  const Weather& w = c.weather;
+  if (!(w.snow_mm_h >= 0 && w.snow_mm_h <= 100 && w.rain_mm_h >= 0 && w.rain_mm_h <= 100)) {
+    return bad("weather rates must be in [0, 100] mm/h");
+  }
+  if (!(w.fog_alpha >= 0 && w.fog_alpha <= 1)) return bad("weather fog_alpha must be in [0, 1]");
+  if (!(w.blocked_width_deg >= 0 && w.blocked_width_deg <= 360 && std::isfinite(w.blocked_from_deg))) {
+    return bad("blocked sector width must be in [0, 360] deg");
+  }
+  const LidarOptics& o = c.optics;
+  if (!(o.beam_radius_exit_m > 0 && o.beam_divergence_rad >= 0 && o.overlap_start_m >= 0 &&
+        o.overlap_full_m > o.overlap_start_m && o.pulse_half_length_m > 0 && o.flake_albedo >= 0 &&
+        o.drop_albedo >= 0)) {
+    return bad("optics: need positive beam radius and pulse, overlap_full_m > overlap_start_m >= 0");
+  }
+  return Ok{};
+}
+
 LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config)
     : world_(world),
       config_(config),
+      valid_(ValidateLidarConfig(config).ok()),
       detection_power_(0.1 / (config.range_at_10_percent_m * config.range_at_10_percent_m)),
       weather_model_(config.weather, config.optics, detection_power_) {
   for (double e : AlphaPrimeElevationsDeg()) {
@@ -40,6 +73,10 @@ double LidarSimulator::FiringAzimuthRad(int k) const {
 boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_local_lidar,
                                         uint64_t seed,
                                         std::vector<LidarEchoSource>* sources) const {
+  boreas::LidarScan scan;
+  scan.stamp_us = stamp_us;
+  if (sources) sources->clear();
+  if (!valid_) return scan;
   const int n_fire = config_.firings_per_revolution;
   constexpr int kLasers = kAlphaPrimeLasers;
   const double t_mid = stamp_us * 1e-6;
@@ -174,15 +211,10 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     }
   });
 
-  boreas::LidarScan scan;
-  scan.stamp_us = stamp_us;
   size_t n = 0;
   for (uint8_t s : state) n += s != 0;
   scan.points.reserve(n);
-  if (sources) {
-    sources->clear();
-    sources->reserve(n);
-  }
+  if (sources) sources->reserve(n);
   for (size_t i = 0; i < slots.size(); ++i) {
     if (!state[i]) continue;
     scan.points.push_back(slots[i]);

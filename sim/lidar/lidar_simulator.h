@@ -34,6 +34,10 @@ struct LidarConfig {
   Weather weather;
 };
 
+// Checks the ranges of a config (rates, counts, ranges, noise) and its weather; the message
+// names the field. A simulator built from an invalid config produces empty sweeps.
+Status ValidateLidarConfig(const LidarConfig& config);
+
 // Pose of the lidar in the world's local frame at absolute time t_s (seconds, same clock
 // as stamp_us * 1e-6). Called once per firing, from the calling thread only.
 using LidarPoseAt = std::function<geometry::SE3(double t_s)>;
@@ -43,6 +47,7 @@ enum class LidarEchoSource : uint8_t { kSurface = 0, kParticle = 1, kFog = 2 };
 
 class LidarSimulator {
  public:
+  // `world` must outlive the simulator.
   LidarSimulator(const World& world, const LidarConfig& config);
 
   const LidarConfig& config() const { return config_; }
@@ -65,6 +70,7 @@ class LidarSimulator {
  private:
   const World& world_;
   LidarConfig config_;
+  bool valid_;
   double detection_power_;
   LidarWeatherModel weather_model_;
   std::vector<float> cos_elev_, sin_elev_;

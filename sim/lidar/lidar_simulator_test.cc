@@ -261,5 +261,23 @@ TEST_CASE("rain wets the road: fewer ground returns; fog adds near returns") {
   CHECK(fog_points > 10000);
 }
 
+TEST_CASE("invalid configs are reported and give empty sweeps") {
+  CHECK(ValidateLidarConfig(LidarConfig{}).ok());
+  LidarConfig c;
+  c.rotation_hz = 0;
+  auto st = ValidateLidarConfig(c);
+  REQUIRE_FALSE(st.ok());
+  CHECK(st.error().message.find("rotation_hz") != std::string::npos);
+  c = LidarConfig{};
+  c.weather.snow_mm_h = -1;
+  CHECK_FALSE(ValidateLidarConfig(c).ok());
+  c = LidarConfig{};
+  c.max_range_m = 0.5;
+  CHECK_FALSE(ValidateLidarConfig(c).ok());
+  const auto world = TestWorld(false);
+  LidarSimulator lidar(*world, c);
+  CHECK(lidar.Sweep(5, [](double) { return Static(); }, 1).points.empty());
+}
+
 }  // namespace
 }  // namespace whiteout::sim
