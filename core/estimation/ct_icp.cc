@@ -21,9 +21,11 @@ constexpr size_t kGrain = 512;
 struct Accumulator {
   NormalEquations<12> ne;
   size_t matched = 0;
+  double robust_cost = 0.0;
   Accumulator& operator+=(const Accumulator& o) {
     ne += o.ne;
     matched += o.matched;
+    robust_cost += o.robust_cost;
     return *this;
   }
 };
@@ -101,8 +103,10 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
       } else {
         W = c.config.point_to_point_info * Eigen::Matrix3d::Identity();
       }
-      const double weight = c.config.loss.Weight(std::sqrt(e.dot(W * e)));
+      const double r = std::sqrt(e.dot(W * e));
+      const double weight = c.config.loss.Weight(r);
       if (weight <= 0.0) continue;
+      acc->robust_cost += c.config.loss.Rho(r);
       // e = p_map - T(t)^-1 q  =>  de/d(pose at t) = C_kr [I, -q^].
       Eigen::Matrix<double, 3, L> B;
       B.template leftCols<3>() = C_kr;
@@ -185,7 +189,7 @@ CtIcp::CtIcp(const CtIcpConfig& config) : config_(config) {
   qc_ = config_.qc_diag.asDiagonal();
 }
 
-Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
+Status CtIcp::Prepare(const CtIcpProblem& pb) {
   if (pb.scan == nullptr || pb.scan->empty())
     return Error{"CT-ICP: the scan has no points"};
   if (pb.map == nullptr || pb.map->empty()) return Error{"CT-ICP: the map is empty"};
@@ -220,16 +224,63 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   const size_t num_times = times_s_.size();
   T_kr_.resize(num_times);
   dT_dx_.resize(num_times);
-  if (config_.doppler) {
-    w_.resize(num_times);
-    dw_dx_.resize(num_times);
-  }
+  w_.resize(num_times);
+  dw_dx_.resize(num_times);
+  return Ok{};
+}
 
+CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
+                                                const TrajectoryState& latest,
+                                                const AssociationGates& g) {
   const bool p2plane = config_.residual == IcpResidual::kPointToPlane;
   const bool doppler = config_.doppler && config_.doppler_beta != 0.0;
-  const double beta = config_.doppler_beta;
   const Matrix6d Ad_sr = pb.T_rs.Inverse().Adjoint();
   const Eigen::Matrix3d C_rs = pb.T_rs.Rotation().Matrix();
+  const size_t num_times = times_s_.size();
+  const WnoaInterpolator interp(pb.previous, latest);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, num_times, 64),
+                    [&](const tbb::blocked_range<size_t>& range) {
+    for (size_t u = range.begin(); u != range.end(); ++u) {
+      T_kr_[u] = interp.Pose(times_s_[u], nullptr, &dT_dx_[u]).Inverse();
+      if (doppler) w_[u] = interp.Velocity(times_s_[u], nullptr, &dw_dx_[u]);
+    }
+  });
+
+  GroupContext ctx{config_, g, *pb.map, C_rs, Ad_sr, config_.doppler_beta, p2plane,
+                   q_s_, q_r_, group_start_, T_kr_, dT_dx_, w_, dw_dx_};
+  const Accumulator acc = tbb::parallel_reduce(
+      tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
+      [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
+        if (doppler) {
+          AccumulateGroups<12>(ctx, range.begin(), range.end(), &a);
+        } else {
+          AccumulateGroups<6>(ctx, range.begin(), range.end(), &a);
+        }
+        return a;
+      },
+      [](Accumulator a, const Accumulator& b) { return a += b; });
+  CtIcpLinearization out;
+  out.measurements = acc.ne;
+  // Lone points only filled the lower triangle (groups add full blocks): mirror it.
+  out.measurements.H = out.measurements.H.selfadjointView<Eigen::Lower>();
+  out.robust_cost = acc.robust_cost;
+  out.num_matched = acc.matched;
+  return out;
+}
+
+Result<CtIcpLinearization> CtIcp::Linearize(const CtIcpProblem& pb,
+                                            const TrajectoryState& latest,
+                                            const AssociationGates& gates) {
+  if (auto st = Prepare(pb); !st.ok()) return st.error();
+  TrajectoryState cur = latest;
+  cur.t_s = pb.scan->StampSeconds();
+  return LinearizeMeasurements(pb, cur, gates);
+}
+
+Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
+  if (auto st = Prepare(pb); !st.ok()) return st.error();
+  const size_t n = pb.scan->size();
+  const double stamp_s = pb.scan->StampSeconds();
   const std::array<bool, 12> free = FreeDims(config_.planar_motion);
   const Matrix12d prior_info = WnoaInformation(qc_, stamp_s - pb.previous.t_s);
 
@@ -242,38 +293,14 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   for (int iter = 0; iter < config_.max_iterations; ++iter) {
     const AssociationGates& g = iter < config_.first_num_steps ? config_.initial_gates
                                                                : config_.gates;
-    const WnoaInterpolator interp(pb.previous, cur);
-    tbb::parallel_for(tbb::blocked_range<size_t>(0, num_times, 64),
-                      [&](const tbb::blocked_range<size_t>& range) {
-      for (size_t u = range.begin(); u != range.end(); ++u) {
-        T_kr_[u] = interp.Pose(times_s_[u], nullptr, &dT_dx_[u]).Inverse();
-        if (doppler) w_[u] = interp.Velocity(times_s_[u], nullptr, &dw_dx_[u]);
-      }
-    });
-
-    GroupContext ctx{config_, g, *pb.map, C_rs, Ad_sr, beta, p2plane,
-                     q_s_, q_r_, group_start_, T_kr_, dT_dx_, w_, dw_dx_};
-    const Accumulator acc = tbb::parallel_reduce(
-        tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
-        [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
-          if (doppler) {
-            AccumulateGroups<12>(ctx, range.begin(), range.end(), &a);
-          } else {
-            AccumulateGroups<6>(ctx, range.begin(), range.end(), &a);
-          }
-          return a;
-        },
-        [](Accumulator a, const Accumulator& b) { return a += b; });
-
-    result.num_matched = acc.matched;
-    if (acc.matched < config_.min_matched_points)
-      return Error{"CT-ICP: only " + std::to_string(acc.matched) + " of " +
+    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g);
+    result.num_matched = lin.num_matched;
+    if (lin.num_matched < config_.min_matched_points)
+      return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " +
                    std::to_string(n) + " points matched the map (need " +
                    std::to_string(config_.min_matched_points) + ")"};
 
-    NormalEquations<12> ne = acc.ne;
-    // Lone points only filled the lower triangle (groups add full blocks): mirror it.
-    ne.H = ne.H.selfadjointView<Eigen::Lower>();
+    NormalEquations<12> ne = lin.measurements;
     const WnoaPriorError prior = EvaluateWnoaPrior(pb.previous, cur);
     ne.Add(prior.J2, prior.e, prior_info);
     const auto dx = ne.Solve(free, &result.covariance, config_.locked_dim_variance);

@@ -16,6 +16,7 @@
 #include "core/cloud/point_cloud.h"
 #include "core/cloud/voxel_hash_map.h"
 #include "core/estimation/icp_common.h"
+#include "core/estimation/normal_equations.h"
 #include "core/estimation/wnoa_trajectory.h"
 
 namespace whiteout::estimation {
@@ -71,14 +72,31 @@ struct CtIcpResult {
   double matched_fraction = 0.0;
 };
 
+// The measurement terms of one Gauss-Newton step, linearized at a given latest state.
+struct CtIcpLinearization {
+  // H = sum J^T w W J, b = sum J^T w W e: b is the gradient of robust_cost w.r.t. the
+  // latest state's perturbation [d; dw] (associations held fixed).
+  NormalEquations<12> measurements;
+  double robust_cost = 0.0;  // sum of rho(sqrt(e^T W e)) over matched points
+  size_t num_matched = 0;
+};
+
 class CtIcp {
  public:
   explicit CtIcp(const CtIcpConfig& config);
   const CtIcpConfig& config() const { return config_; }
   // Buffers are reused across calls, so one CtIcp per thread.
   Result<CtIcpResult> Run(const CtIcpProblem& problem);
+  // What each iteration of Run builds, at `latest` (tests and diagnostics).
+  Result<CtIcpLinearization> Linearize(const CtIcpProblem& problem, const TrajectoryState& latest,
+                                       const AssociationGates& gates);
 
  private:
+  Status Prepare(const CtIcpProblem& problem);
+  CtIcpLinearization LinearizeMeasurements(const CtIcpProblem& problem,
+                                           const TrajectoryState& latest,
+                                           const AssociationGates& gates);
+
   CtIcpConfig config_;
   Matrix6d qc_;
   // Points sorted by time: sensor- and robot-frame positions; the points of unique time u

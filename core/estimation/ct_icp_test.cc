@@ -184,3 +184,122 @@ TEST_CASE("radar CT-ICP: the Doppler correction improves the velocity estimate")
 
 }  // namespace
 }  // namespace whiteout::estimation
+
+namespace whiteout::estimation {
+namespace {
+
+// The same scan with every point given its own time (offsets of a nanosecond).
+cloud::PointCloud WithUniqueTimes(const cloud::PointCloud& scan) {
+  cloud::PointCloud out = scan;
+  for (size_t j = 0; j < out.points.size(); ++j) out.points[j].dt_s += 1e-9 * static_cast<double>(j % 1000);
+  return out;
+}
+
+TEST_CASE("per-time-group and per-point accumulation give the same solution") {
+  LidarCase c = MakeLidarCase();
+  TrajectoryState guess = c.prev;
+  guess.T_rk = SE3::Exp(0.1 * c.prev.w) * c.prev.T_rk;
+  CtIcp ct(CtIcpConfig::Lidar());
+  const auto grouped = ct.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  const cloud::PointCloud unique = WithUniqueTimes(c.scan);
+  const auto single = ct.Run({&unique, c.T_rs, c.prev, guess, &c.map});
+  REQUIRE(grouped.ok());
+  REQUIRE(single.ok());
+  CHECK((grouped->state.T_rk * single->state.T_rk.Inverse()).Log().norm() < 1e-5);
+  CHECK((grouped->state.w - single->state.w).norm() < 1e-3);
+  CHECK(grouped->num_matched == single->num_matched);
+
+  // Radar with Doppler: the 12-dimensional local Jacobian path.
+  const SE3 T_rs(geometry::SO3(), Eigen::Vector3d(0.3, 0.0, 1.0));
+  TrajectoryState prev, truth;
+  prev.t_s = 100.0;
+  prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
+  prev.w = VarpiFromRobotTwist(Twist(10.0, 0.0, 0.0, 0.0, 0.0, 0.2));
+  truth = prev;
+  truth.t_s = 100.25;
+  truth.T_rk = SE3::Exp(0.25 * prev.w) * prev.T_rk;
+  internal::RadarModel model;
+  model.rays_per_azimuth = 3;
+  const auto yard = SyntheticScene::Yard();
+  const cloud::PointCloud scan =
+      internal::SimulateRadar(yard, WnoaInterpolator(prev, truth), T_rs, 100'250'000, model);
+  cloud::VoxelHashMap map({5.0, 200, 0.0});
+  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
+  CtIcp radar(CtIcpConfig::Radar());
+  const auto rg = radar.Run({&scan, T_rs, prev, prev, &map});
+  const cloud::PointCloud runique = WithUniqueTimes(scan);
+  const auto rs = radar.Run({&runique, T_rs, prev, prev, &map});
+  REQUIRE(rg.ok());
+  REQUIRE(rs.ok());
+  CHECK((rg->state.T_rk * rs->state.T_rk.Inverse()).Log().norm() < 1e-5);
+  CHECK((rg->state.w - rs->state.w).norm() < 1e-3);
+}
+
+}  // namespace
+}  // namespace whiteout::estimation
+
+namespace whiteout::estimation {
+namespace {
+
+// Numeric gradient of the robust measurement cost w.r.t. the latest state, against b.
+void CheckGradient(CtIcp* icp, const CtIcpProblem& pb, const TrajectoryState& at,
+                   const AssociationGates& gates) {
+  const auto lin = icp->Linearize(pb, at, gates);
+  REQUIRE(lin.ok());
+  REQUIRE(lin->num_matched > 100);
+  Vector12d num;
+  const double h = 1e-6;
+  for (int i = 0; i < 12; ++i) {
+    Vector12d d = Vector12d::Zero();
+    d[i] = h;
+    TrajectoryState a = at, b = at;
+    a.T_rk = SE3::Exp(d.head<6>()) * at.T_rk;
+    a.w += d.tail<6>();
+    b.T_rk = SE3::Exp(-d.head<6>()) * at.T_rk;
+    b.w -= d.tail<6>();
+    num[i] = (icp->Linearize(pb, a, gates)->robust_cost - icp->Linearize(pb, b, gates)->robust_cost) /
+             (2 * h);
+  }
+  const Vector12d& grad = lin->measurements.b;
+  CHECK((grad - num).norm() < 1e-4 * num.norm());
+}
+
+TEST_CASE("CT-ICP measurement gradients (pose, velocity, Doppler) match numeric differentiation") {
+  LidarCase c = MakeLidarCase();
+  cloud::PointCloud sparse;
+  sparse.stamp_us = c.scan.stamp_us;
+  for (size_t j = 0; j < c.scan.size(); j += 8) sparse.points.push_back(c.scan.points[j]);
+  TrajectoryState off = c.truth;
+  off.T_rk = SE3::Exp(Twist(0.05, -0.03, 0.02, 0.004, -0.003, 0.008)) * c.truth.T_rk;
+  off.w += Twist(0.5, -0.3, 0.1, 0.02, 0.01, -0.05);
+  CtIcp lidar(CtIcpConfig::Lidar());
+  SUBCASE("lidar, grouped times") { CheckGradient(&lidar, {&sparse, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0}); }
+  const cloud::PointCloud unique = WithUniqueTimes(sparse);
+  SUBCASE("lidar, one point per time") { CheckGradient(&lidar, {&unique, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0}); }
+
+  const SE3 T_rs(geometry::SO3::RotZ(0.02), Eigen::Vector3d(0.3, 0.1, 1.0));
+  TrajectoryState prev, truth;
+  prev.t_s = 100.0;
+  prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
+  prev.w = VarpiFromRobotTwist(Twist(10.0, 0.0, 0.0, 0.0, 0.0, 0.2));
+  truth = prev;
+  truth.t_s = 100.25;
+  truth.T_rk = SE3::Exp(0.25 * prev.w) * prev.T_rk;
+  internal::RadarModel model;
+  model.rays_per_azimuth = 2;
+  const auto yard = SyntheticScene::Yard();
+  const cloud::PointCloud scan =
+      internal::SimulateRadar(yard, WnoaInterpolator(prev, truth), T_rs, 100'250'000, model);
+  cloud::VoxelHashMap map({5.0, 200, 0.0});
+  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
+  TrajectoryState roff = truth;
+  roff.T_rk = SE3::Exp(Twist(0.1, -0.05, 0.0, 0.0, 0.0, 0.01)) * truth.T_rk;
+  roff.w += Twist(1.0, -0.3, 0.0, 0.0, 0.0, 0.05);
+  CtIcp radar(CtIcpConfig::Radar());
+  SUBCASE("radar with Doppler, grouped times") { CheckGradient(&radar, {&scan, T_rs, prev, roff, &map}, roff, {5.0, 5.0}); }
+  const cloud::PointCloud runique = WithUniqueTimes(scan);
+  SUBCASE("radar with Doppler, one point per time") { CheckGradient(&radar, {&runique, T_rs, prev, roff, &map}, roff, {5.0, 5.0}); }
+}
+
+}  // namespace
+}  // namespace whiteout::estimation
