@@ -65,10 +65,10 @@ cc_test(
         ":radar",
         ":world_scene",
         "//sensors/radar",
+        "//sensors/radiate",
         "//sim/route",
         "//sim/world",
         "//tests/support:shared_data",
         "//third_party:doctest_main",
-        "@opencv",
     ],
 )

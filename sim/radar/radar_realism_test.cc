@@ -3,15 +3,12 @@
 // 8-bit power values (percentiles, Kolmogorov-Smirnov distance) and BFAR target counts.
 #include <doctest/doctest.h>
 
-#include <opencv2/imgcodecs.hpp>
-
 #include <array>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <vector>
 
 #include "sensors/radar/radar_detect.h"
+#include "sensors/radiate/radiate_radar_folder.h"
 #include "sim/radar/radar_simulator.h"
 #include "sim/radar/world_radar_scene.h"
 #include "sim/route/route.h"
@@ -50,39 +47,21 @@ double KsDistance(const Histogram& a, const Histogram& b) {
   return d;
 }
 
-// RADIATE stores range bins as rows and azimuths as columns.
-boreas::RadarScan ReadRadiate(const std::filesystem::path& png) {
-  const cv::Mat m = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-  REQUIRE_MESSAGE(!m.empty(), png.string());
-  REQUIRE(m.type() == CV_8UC1);
-  boreas::RadarScan s;
-  s.num_bins = m.rows;
-  s.resolution_m = 0.173611;
-  s.range_offset_m = 0.0;
-  s.power.resize(size_t(m.rows) * m.cols);
-  for (int a = 0; a < m.cols; ++a) {
-    s.azimuth_times_us.push_back(a * 625);
-    s.azimuths_rad.push_back(2 * M_PI * a / m.cols);
-    s.encoder.push_back(uint16_t(a * 14));
-    s.valid.push_back(255);
-    for (int b = 0; b < m.rows; ++b) s.power[size_t(a) * m.rows + b] = m.at<uint8_t>(b, a);
-  }
-  return s;
-}
-
 TEST_CASE("simulated RADIATE-configuration scans look like the real RADIATE scans") {
   // Real scans.
   Histogram real{};
   std::vector<size_t> real_targets;
   radar::RadarDetectConfig det = radar::ScaledToResolution({}, 0.173611);
   det.max_range_m = 95.0;
-  for (int i = 1; i <= 10; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "%06d.png", i);
-    const auto scan = ReadRadiate(testing::SharedDataPath("radiate-fog/Navtech_Polar") / name);
-    REQUIRE(scan.num_bins == 576);
-    Add(&real, scan);
-    auto targets = radar::DetectRadarTargets(scan, det);
+  auto folder = radiate::RadiateRadarFolder::Open(testing::SharedDataPath("radiate-fog"));
+  REQUIRE_MESSAGE(folder.ok(), folder.error().message);
+  REQUIRE(folder->size() == 10);
+  for (size_t i = 0; i < folder->size(); ++i) {
+    auto scan = folder->Scan(i);
+    REQUIRE_MESSAGE(scan.ok(), scan.error().message);
+    REQUIRE(scan->num_bins == 576);
+    Add(&real, *scan);
+    auto targets = radar::DetectRadarTargets(*scan, det);
     REQUIRE(targets.ok());
     real_targets.push_back(targets->size());
   }
