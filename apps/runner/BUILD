@@ -44,3 +44,15 @@ cc_library(
         "//sensors/sequence",
     ],
 )
+
+cc_library(
+    name = "simulated_odometry",
+    srcs = ["simulated_odometry.cc"],
+    hdrs = ["simulated_odometry.h"],
+    deps = [
+        ":odometry_runner",
+        "//eval:odometry_benchmark",
+        "//eval:odometry_ground_truth",
+        "//sensors/sequence",
+    ],
+)

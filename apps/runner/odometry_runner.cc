@@ -107,6 +107,10 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
   cloud::VoxelHashMap map({config.map.voxel_size_m, config.map.max_points_per_voxel,
                            config.map.min_point_spacing_m});
   estimation::CtIcp icp(config.ct_icp);
+  estimation::CtIcpConfig weak_prior = config.ct_icp;
+  weak_prior.qc_diag *= 1e6;
+  weak_prior.doppler = false;  // its velocity is meaningless while every point sits at the stamp
+  estimation::CtIcp bootstrap_icp(weak_prior);
   FeatureSource features(seq, config);
 
   TrajectoryState previous;
@@ -143,20 +147,32 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
     guess.T_rk = SE3::Exp(dt * previous.w) * previous.T_rk;
     guess.w = previous.w;
     estimation::CtIcpProblem problem{&*scan, run.T_rs, previous, guess, &map};
-    auto result = icp.Run(problem);
-    // Bootstrapping: the first state's velocity was a guess of zero. Give it the solved
-    // velocity, rebuild the map from the first scan undistorted with it, and solve again.
-    if (i == first + 1 && result.ok()) {
-      previous.w = result->state.w;
-      map.Clear();
-      AddToMap(estimation::UndistortToReference(
-                   first_scan, run.T_rs,
-                   estimation::WnoaInterpolator(previous, result->state), beta),
-               &map);
-      problem.previous = previous;
-      problem.initial = result->state;
-      result = icp.Run(problem);
+    if (i == first + 1) {
+      // Bootstrapping: the first state's velocity is unknown, and the motion prior would
+      // hold the second state to the guess of zero. Register the second scan rigidly
+      // (every point at the stamp, prior switched off), take the velocity that moves the
+      // first state onto it, rebuild the map from the first scan undistorted with that
+      // velocity, and repeat once; then CT-ICP proper runs with the prior.
+      cloud::PointCloud rigid = *scan;
+      for (auto& p : rigid.points) p.dt_s = 0.0;
+      for (int pass = 0; pass < 2; ++pass) {
+        estimation::CtIcpProblem rigid_problem = problem;
+        rigid_problem.scan = &rigid;
+        auto solved = bootstrap_icp.Run(rigid_problem);
+        if (!solved.ok()) break;
+        TrajectoryState second = solved->state;
+        second.w = (second.T_rk * previous.T_rk.Inverse()).Log() / dt;
+        previous.w = second.w;
+        map.Clear();
+        AddToMap(estimation::UndistortToReference(
+                     first_scan, run.T_rs, estimation::WnoaInterpolator(previous, second),
+                     beta),
+                 &map);
+        problem.previous = previous;
+        problem.initial = second;
+      }
     }
+    auto result = icp.Run(problem);
     run.seconds_icp += Seconds(t0);
 
     TrajectoryState current = guess;
