@@ -90,6 +90,27 @@ TEST_CASE("road follows the route's altitude; curbs and sidewalks beside it") {
   }
 }
 
+TEST_CASE("GroundZ ignores what stands on the ground and falls back to the route outside the corridor") {
+  const WorldConfig c = TestConfig();
+  const auto w = BuildOrDie(c);
+  int cars = 0;
+  for (const auto* car : OfKind(*w, ObjectKind::kParkedCar)) {
+    const Eigen::Vector3f& m = car->center_local;
+    // Straight part only (the road height there is known exactly).
+    if (m.x() < 10 || m.x() > 290) continue;
+    ++cars;
+    const double road = 0.02 * m.x();  // origin is the first route point's road
+    CHECK(std::abs(w->GroundZ(m.x(), m.y()) - road) < 0.03);
+    // The car's roof is what a downward ray sees first.
+    auto hit = w->FirstHit(Eigen::Vector3f(m.x(), m.y(), m.z() + 5), Eigen::Vector3f(0, 0, -1), 0.f, 20.f);
+    REQUIRE(hit.has_value());
+    CHECK(w->objects()[hit->geometry_id].kind == ObjectKind::kParkedCar);
+  }
+  CHECK(cars > 3);
+  // 500 m off the route: no geometry; the nearest route point's road height.
+  CHECK(std::abs(w->GroundZ(0.0, 500.0)) < 0.1);  // (road height is smoothed over +-6 m)
+}
+
 TEST_CASE("identical config gives an identical world; another seed another layout") {
   const WorldConfig c = TestConfig();
   const auto a = BuildOrDie(c);
