@@ -4,7 +4,6 @@
 // Open3D reads the clouds (any format it knows: PLY, PCD, XYZ...) and estimates target
 // normals when the file has none.
 #include <fmt/core.h>
-
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/io/PointCloudIO.h>
@@ -31,7 +30,7 @@ Result<open3d::geometry::PointCloud> ReadCloud(const std::string& path, const ch
   if (!std::filesystem::is_regular_file(path, ec))
     return Error{std::string(role) + " '" + path + "': no such file"};
   open3d::geometry::PointCloud pcd;
-  if (!open3d::io::ReadPointCloud(path, pcd) )
+  if (!open3d::io::ReadPointCloud(path, pcd))
     return Error{std::string(role) + " '" + path + "': not a point cloud Open3D can read"};
   if (pcd.points_.empty())
     return Error{std::string(role) + " '" + path + "': the cloud has no points"};

@@ -61,15 +61,18 @@ int main() {
   std::vector<Pair> pairs;
   for (int i = 0; i < 8; ++i) {
     const SE3 T_kA(geometry::SO3::RotZ(0.3 * u(rng)), Eigen::Vector3d(6 * u(rng), 5 * u(rng), 1.8));
-    const SE3 T_AB = SE3::Exp((Vector6d() << 1.2 + 0.3 * u(rng), 0.2 * u(rng), 0.02 * u(rng), 0.005 * u(rng),
-                               0.005 * u(rng), 0.05 * u(rng)).finished());
+    const SE3 T_AB = SE3::Exp((Vector6d() << 1.2 + 0.3 * u(rng), 0.2 * u(rng), 0.02 * u(rng),
+                               0.005 * u(rng), 0.005 * u(rng), 0.05 * u(rng))
+                                  .finished());
     Pair p;
     p.target = StaticScan(yard, T_kA);
     p.source = StaticScan(yard, T_kA * T_AB);
     p.T_ts = T_AB;
     // Start from the truth perturbed by ~0.3 m / 1.5 deg (an odometry-quality guess).
     p.init = SE3::Exp((Vector6d() << 0.3 * u(rng), 0.3 * u(rng), 0.05 * u(rng), 0.005 * u(rng),
-                       0.005 * u(rng), 0.026 * u(rng)).finished()) * T_AB;
+                       0.005 * u(rng), 0.026 * u(rng))
+                          .finished()) *
+             T_AB;
     pairs.push_back(std::move(p));
   }
 
@@ -120,8 +123,10 @@ int main() {
   const double n = static_cast<double>(pairs.size());
   std::printf("rigid point-to-plane ICP, %zu pairs, %.0f source points each\n", pairs.size(),
               static_cast<double>(points) / n);
-  std::printf("  whiteout RunIcp        %7.1f ms/pair  trans err %.5f m  rot err %.4f deg  (%.1f iterations)\n",
-              ours.ms / n, ours.trans / n, ours.rot_deg / n, ours.iters / n);
+  std::printf(
+      "  whiteout RunIcp        %7.1f ms/pair  trans err %.5f m  rot err %.4f deg  (%.1f "
+      "iterations)\n",
+      ours.ms / n, ours.trans / n, ours.rot_deg / n, ours.iters / n);
   std::printf("  Open3D registration_icp %7.1f ms/pair  trans err %.5f m  rot err %.4f deg\n",
               o3d.ms / n, o3d.trans / n, o3d.rot_deg / n);
   return 0;

@@ -75,7 +75,8 @@ bool VoxelHashMap::Add(const MapPoint& p) {
   if (count >= config_.max_points_per_voxel) return false;
   MapPoint* block = &points_[static_cast<size_t>(b) * cap];
   if (config_.min_point_spacing_m > 0.0) {
-    const float min_sq = static_cast<float>(config_.min_point_spacing_m * config_.min_point_spacing_m);
+    const float min_sq =
+        static_cast<float>(config_.min_point_spacing_m * config_.min_point_spacing_m);
     for (int i = 0; i < count; ++i)
       if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
   }
@@ -113,8 +114,7 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
   Rehash(slots_.size());
 }
 
-VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q,
-                                             float max_distance_m) const {
+VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max_distance_m) const {
   Neighbor best;
   float best_sq = max_distance_m * max_distance_m;
   const Key k = KeyOf(q);

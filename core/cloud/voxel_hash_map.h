@@ -17,7 +17,7 @@ namespace whiteout::cloud {
 struct MapPoint {
   Eigen::Vector3f position = Eigen::Vector3f::Zero();  // metres, in the map frame
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();    // unit normal, zero when unknown
-  float score = 1.0f;                                   // planarity, 1 for radar
+  float score = 1.0f;                                  // planarity, 1 for radar
 };
 
 struct VoxelHashMapConfig {
@@ -89,8 +89,8 @@ class VoxelHashMap {
 
   VoxelHashMapConfig config_;
   float inv_voxel_;
-  std::vector<Slot> slots_;        // size is a power of two, load <= 1/2
-  std::vector<MapPoint> points_;   // block b holds points_[b*cap, b*cap + counts_[b])
+  std::vector<Slot> slots_;                 // size is a power of two, load <= 1/2
+  std::vector<MapPoint> points_;            // block b holds points_[b*cap, b*cap + counts_[b])
   std::vector<Eigen::Vector3f> positions_;  // the same positions, packed for the NN scan
   std::vector<int32_t> counts_;
   std::vector<Key> block_keys_;

@@ -165,33 +165,32 @@ cloud::PointCloud Undistort(const cloud::PointCloud& scan, const SE3& T_rs,
   const Matrix6d Ad_sr = T_rs.Inverse().Adjoint();
   const Eigen::Matrix3d C_rs = T_rs.Rotation().Matrix();
   const double t0 = scan.StampSeconds();
-  tbb::parallel_for(tbb::blocked_range<size_t>(0, scan.points.size(), kGrain),
-                    [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t j = range.begin(); j != range.end(); ++j) {
-      const cloud::CloudPoint& in = scan.points[j];
-      const double t = t0 + in.dt_s;
-      Eigen::Vector3d q = in.position.cast<double>();
-      if (beta != 0.0) q += ComputeDopplerCorrection(q, Ad_sr, trajectory.Velocity(t), beta).dq_s;
-      SE3 T_xr = trajectory.Pose(t).Inverse();
-      if (T_out) T_xr = (*T_out) * T_xr;
-      cloud::CloudPoint& p = out.points[j];
-      p = in;
-      p.position = (T_xr * (T_rs * q)).cast<float>();
-      p.normal = (T_xr.Rotation().Matrix() * (C_rs * in.normal.cast<double>())).cast<float>();
-    }
-  });
+  tbb::parallel_for(
+      tbb::blocked_range<size_t>(0, scan.points.size(), kGrain),
+      [&](const tbb::blocked_range<size_t>& range) {
+        for (size_t j = range.begin(); j != range.end(); ++j) {
+          const cloud::CloudPoint& in = scan.points[j];
+          const double t = t0 + in.dt_s;
+          Eigen::Vector3d q = in.position.cast<double>();
+          if (beta != 0.0)
+            q += ComputeDopplerCorrection(q, Ad_sr, trajectory.Velocity(t), beta).dq_s;
+          SE3 T_xr = trajectory.Pose(t).Inverse();
+          if (T_out) T_xr = (*T_out) * T_xr;
+          cloud::CloudPoint& p = out.points[j];
+          p = in;
+          p.position = (T_xr * (T_rs * q)).cast<float>();
+          p.normal = (T_xr.Rotation().Matrix() * (C_rs * in.normal.cast<double>())).cast<float>();
+        }
+      });
   return out;
 }
 
 }  // namespace
 
-CtIcp::CtIcp(const CtIcpConfig& config) : config_(config) {
-  qc_ = config_.qc_diag.asDiagonal();
-}
+CtIcp::CtIcp(const CtIcpConfig& config) : config_(config) { qc_ = config_.qc_diag.asDiagonal(); }
 
 Status CtIcp::Prepare(const CtIcpProblem& pb) {
-  if (pb.scan == nullptr || pb.scan->empty())
-    return Error{"CT-ICP: the scan has no points"};
+  if (pb.scan == nullptr || pb.scan->empty()) return Error{"CT-ICP: the scan has no points"};
   if (pb.map == nullptr || pb.map->empty()) return Error{"CT-ICP: the map is empty"};
   const cloud::PointCloud& scan = *pb.scan;
   const double stamp_s = scan.StampSeconds();
@@ -204,9 +203,8 @@ Status CtIcp::Prepare(const CtIcpProblem& pb) {
   const size_t n = scan.size();
   order_.resize(n);
   for (size_t j = 0; j < n; ++j) order_[j] = j;
-  std::stable_sort(order_.begin(), order_.end(), [&](size_t a, size_t b) {
-    return scan.points[a].dt_s < scan.points[b].dt_s;
-  });
+  std::stable_sort(order_.begin(), order_.end(),
+                   [&](size_t a, size_t b) { return scan.points[a].dt_s < scan.points[b].dt_s; });
   q_s_.resize(n);
   q_r_.resize(n);
   times_s_.clear();
@@ -240,14 +238,15 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
   const WnoaInterpolator interp(pb.previous, latest);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, num_times, 64),
                     [&](const tbb::blocked_range<size_t>& range) {
-    for (size_t u = range.begin(); u != range.end(); ++u) {
-      T_kr_[u] = interp.Pose(times_s_[u], nullptr, &dT_dx_[u]).Inverse();
-      if (doppler) w_[u] = interp.Velocity(times_s_[u], nullptr, &dw_dx_[u]);
-    }
-  });
+                      for (size_t u = range.begin(); u != range.end(); ++u) {
+                        T_kr_[u] = interp.Pose(times_s_[u], nullptr, &dT_dx_[u]).Inverse();
+                        if (doppler) w_[u] = interp.Velocity(times_s_[u], nullptr, &dw_dx_[u]);
+                      }
+                    });
 
-  GroupContext ctx{config_, g, *pb.map, C_rs, Ad_sr, config_.doppler_beta, p2plane,
-                   q_s_, q_r_, group_start_, T_kr_, dT_dx_, w_, dw_dx_};
+  GroupContext ctx{config_, g,     *pb.map, C_rs,         Ad_sr, config_.doppler_beta,
+                   p2plane, q_s_,  q_r_,    group_start_, T_kr_, dT_dx_,
+                   w_,      dw_dx_};
   const Accumulator acc = tbb::parallel_reduce(
       tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
       [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
@@ -268,8 +267,7 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
   return out;
 }
 
-Result<CtIcpLinearization> CtIcp::Linearize(const CtIcpProblem& pb,
-                                            const TrajectoryState& latest,
+Result<CtIcpLinearization> CtIcp::Linearize(const CtIcpProblem& pb, const TrajectoryState& latest,
                                             const AssociationGates& gates) {
   if (auto st = Prepare(pb); !st.ok()) return st.error();
   TrajectoryState cur = latest;
@@ -291,14 +289,14 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   std::deque<std::pair<double, double>> recent;  // (trans m, rot deg) per step
 
   for (int iter = 0; iter < config_.max_iterations; ++iter) {
-    const AssociationGates& g = iter < config_.first_num_steps ? config_.initial_gates
-                                                               : config_.gates;
+    const AssociationGates& g =
+        iter < config_.first_num_steps ? config_.initial_gates : config_.gates;
     const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g);
     result.num_matched = lin.num_matched;
     if (lin.num_matched < config_.min_matched_points)
-      return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " +
-                   std::to_string(n) + " points matched the map (need " +
-                   std::to_string(config_.min_matched_points) + ")"};
+      return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " + std::to_string(n) +
+                   " points matched the map (need " + std::to_string(config_.min_matched_points) +
+                   ")"};
 
     NormalEquations<12> ne = lin.measurements;
     const WnoaPriorError prior = EvaluateWnoaPrior(pb.previous, cur);
@@ -332,14 +330,12 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
 }
 
 cloud::PointCloud UndistortToReference(const cloud::PointCloud& scan, const SE3& T_rs,
-                                       const WnoaInterpolator& trajectory,
-                                       double doppler_beta) {
+                                       const WnoaInterpolator& trajectory, double doppler_beta) {
   return Undistort(scan, T_rs, trajectory, doppler_beta, nullptr);
 }
 
 cloud::PointCloud UndistortToRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
-                                        const WnoaInterpolator& trajectory,
-                                        double doppler_beta) {
+                                        const WnoaInterpolator& trajectory, double doppler_beta) {
   const SE3 T_rk = trajectory.Pose(scan.StampSeconds());
   return Undistort(scan, T_rs, trajectory, doppler_beta, &T_rk);
 }

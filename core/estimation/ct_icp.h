@@ -54,21 +54,21 @@ struct CtIcpConfig {
 };
 
 struct CtIcpProblem {
-  const cloud::PointCloud* scan = nullptr;  // sensor-frame points; time = stamp + dt_s
-  SE3 T_rs;                                 // sensor -> robot extrinsic
-  TrajectoryState previous;                 // locked; previous.t_s < scan stamp
-  TrajectoryState initial;                  // guess at the scan stamp (t_s is overwritten)
+  const cloud::PointCloud* scan = nullptr;   // sensor-frame points; time = stamp + dt_s
+  SE3 T_rs;                                  // sensor -> robot extrinsic
+  TrajectoryState previous;                  // locked; previous.t_s < scan stamp
+  TrajectoryState initial;                   // guess at the scan stamp (t_s is overwritten)
   const cloud::VoxelHashMap* map = nullptr;  // in frame k
 };
 
 struct CtIcpResult {
-  TrajectoryState state;                 // at the scan stamp
-  Matrix12d covariance;                  // inverse Gauss-Newton Hessian of [pose; w]
-  Matrix6d pose_covariance;              // its pose block
+  TrajectoryState state;     // at the scan stamp
+  Matrix12d covariance;      // inverse Gauss-Newton Hessian of [pose; w]
+  Matrix6d pose_covariance;  // its pose block
   int iterations = 0;
   bool converged = false;
   size_t num_points = 0;
-  size_t num_matched = 0;                // in the last iteration
+  size_t num_matched = 0;  // in the last iteration
   double matched_fraction = 0.0;
 };
 

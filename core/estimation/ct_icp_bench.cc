@@ -3,8 +3,8 @@
 // (400 azimuths x 5 targets, ~2k points, 4 Hz, 10 m/s, Doppler on), each solved against a
 // map of the yard from a constant-velocity guess. Prints steps per second and accuracy.
 #include <chrono>
-#include <ctime>
 #include <cstdio>
+#include <ctime>
 #include <vector>
 
 #include "core/estimation/ct_icp.h"
@@ -19,8 +19,8 @@ Vector6d Twist(double vx, double wz) {
   return (Vector6d() << vx, 0.0, 0.0, 0.0, 0.0, wz).finished();
 }
 
-std::vector<TrajectoryState> Drive(double t0, double dt, int n, double x0, double y0,
-                                   double speed, double yaw_rate) {
+std::vector<TrajectoryState> Drive(double t0, double dt, int n, double x0, double y0, double speed,
+                                   double yaw_rate) {
   std::vector<TrajectoryState> out(n);
   out[0].t_s = t0;
   out[0].T_rk = SE3(geometry::SO3::RotZ(0.05), Eigen::Vector3d(x0, y0, 0.0)).Inverse();
@@ -28,7 +28,8 @@ std::vector<TrajectoryState> Drive(double t0, double dt, int n, double x0, doubl
   for (int i = 1; i < n; ++i) {
     out[i].t_s = t0 + i * dt;
     // Gentle speed and yaw-rate changes, as in traffic.
-    out[i].w = VarpiFromRobotTwist(Twist(speed + 0.5 * std::sin(0.7 * i), yaw_rate * std::cos(0.3 * i)));
+    out[i].w =
+        VarpiFromRobotTwist(Twist(speed + 0.5 * std::sin(0.7 * i), yaw_rate * std::cos(0.3 * i)));
     out[i].T_rk = SE3::Exp(0.5 * dt * (out[i - 1].w + out[i].w)) * out[i - 1].T_rk;
   }
   return out;
@@ -69,11 +70,11 @@ Stats RunSequence(const CtIcpConfig& cfg, const std::vector<TrajectoryState>& tr
 
 void Print(const char* name, const Stats& s) {
   const double ok = std::max(1, s.steps - s.failures);
-  std::printf("%-26s %6.1f steps/s  (%.1f ms/step wall, %.1f ms CPU, %.0f points, "
-              "%.1f iterations, pose err %.4f m, vel err %.3f m/s, %d failures of %d)\n",
-              name, s.steps / s.seconds, 1e3 * s.seconds / s.steps,
-              1e3 * s.cpu_seconds / s.steps, s.points / ok, s.iters / ok,
-              s.pose_err / ok, s.vel_err / ok, s.failures, s.steps);
+  std::printf(
+      "%-26s %6.1f steps/s  (%.1f ms/step wall, %.1f ms CPU, %.0f points, "
+      "%.1f iterations, pose err %.4f m, vel err %.3f m/s, %d failures of %d)\n",
+      name, s.steps / s.seconds, 1e3 * s.seconds / s.steps, 1e3 * s.cpu_seconds / s.steps,
+      s.points / ok, s.iters / ok, s.pose_err / ok, s.vel_err / ok, s.failures, s.steps);
 }
 
 }  // namespace
@@ -95,11 +96,13 @@ int main() {
       TrajectoryState p0 = prev;
       if (i == 0) p0.t_s -= 0.1;
       scans.push_back(internal::SimulateLidar(yard, WnoaInterpolator(p0, truth[i]), T_rs,
-                                              static_cast<int64_t>(truth[i].t_s * 1e6 + 0.5), lidar));
+                                              static_cast<int64_t>(truth[i].t_s * 1e6 + 0.5),
+                                              lidar));
     }
     cloud::VoxelHashMap map({1.0, 20, 0.0});
     for (const auto& p : yard.Sample(0.25)) map.Add(p);
-    Print(beam_dt == 0.0 ? "CT-ICP lidar (16/time)" : "CT-ICP lidar (1/time)", RunSequence(CtIcpConfig::Lidar(), truth, scans, T_rs, map, 3));
+    Print(beam_dt == 0.0 ? "CT-ICP lidar (16/time)" : "CT-ICP lidar (1/time)",
+          RunSequence(CtIcpConfig::Lidar(), truth, scans, T_rs, map, 3));
   }
   {  // Radar.
     const SE3 T_rs(geometry::SO3(), Eigen::Vector3d(0.3, 0.0, 1.0));
@@ -111,7 +114,8 @@ int main() {
       TrajectoryState p0 = truth[i == 0 ? 0 : i - 1];
       if (i == 0) p0.t_s -= 0.25;
       scans.push_back(internal::SimulateRadar(yard, WnoaInterpolator(p0, truth[i]), T_rs,
-                                              static_cast<int64_t>(truth[i].t_s * 1e6 + 0.5), model));
+                                              static_cast<int64_t>(truth[i].t_s * 1e6 + 0.5),
+                                              model));
     }
     cloud::VoxelHashMap map({5.0, 64, 1.0});  // the paper's 1.0 m radar map voxel
     for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);

@@ -51,8 +51,8 @@ TEST_CASE("CT-ICP recovers pose and velocity of a distorted lidar sweep; rigid I
   REQUIRE(c.scan.size() > 10000);
   // A poor guess: constant-velocity prediction, then 0.3 m / 1.2 deg and 2 m/s off.
   TrajectoryState guess = c.prev;
-  guess.T_rk = SE3::Exp(Twist(0.3, -0.2, 0.05, 0.005, -0.005, 0.02)) *
-               SE3::Exp(0.1 * c.prev.w) * c.prev.T_rk;
+  guess.T_rk = SE3::Exp(Twist(0.3, -0.2, 0.05, 0.005, -0.005, 0.02)) * SE3::Exp(0.1 * c.prev.w) *
+               c.prev.T_rk;
   guess.w += Twist(-2.0, 0.5, 0.0, 0.0, 0.0, 0.1);
 
   CtIcp ct(CtIcpConfig::Lidar());
@@ -78,10 +78,11 @@ TEST_CASE("CT-ICP recovers pose and velocity of a distorted lidar sweep; rigid I
   // Rigid velocity: finite difference from the (true) previous pose.
   const Vector6d rigid_w = (rigid->T_ts.Inverse() * c.prev.T_rk.Inverse()).Log() / 0.1;
   const double rigid_vel_err = (rigid_w - c.truth.w).head<3>().norm();
-  std::printf("CT: %.4f m %.5f rad, v err %.3f m/s (guess %.3f), yaw rate err %.4f, %d iters\n"
-              "rigid: %.4f m %.5f rad, v err %.3f m/s\n",
-              ct_pose_err, ct_rot_err, ct_vel_err, guess_vel_err, ct_yawrate_err, r->iterations,
-              rigid_pose_err, rigid_rot_err, rigid_vel_err);
+  std::printf(
+      "CT: %.4f m %.5f rad, v err %.3f m/s (guess %.3f), yaw rate err %.4f, %d iters\n"
+      "rigid: %.4f m %.5f rad, v err %.3f m/s\n",
+      ct_pose_err, ct_rot_err, ct_vel_err, guess_vel_err, ct_yawrate_err, r->iterations,
+      rigid_pose_err, rigid_rot_err, rigid_vel_err);
 
   CHECK(r->converged);
   CHECK(r->matched_fraction > 0.9);
@@ -116,8 +117,8 @@ TEST_CASE("undistorting with the solved trajectory puts the sweep on the map") {
   CHECK(worst < 1e-3);
   const cloud::PointCloud in_r = UndistortToRobotFrame(c.scan, c.T_rs, truth);
   const SE3 T_kr = c.truth.T_rk.Inverse();
-  CHECK((T_kr * in_r.points[5].position.cast<double>() -
-         in_k.points[5].position.cast<double>()).norm() < 1e-4);
+  CHECK((T_kr * in_r.points[5].position.cast<double>() - in_k.points[5].position.cast<double>())
+            .norm() < 1e-4);
 }
 
 TEST_CASE("CT-ICP rejects bad problems with a message") {
@@ -150,14 +151,13 @@ TEST_CASE("radar CT-ICP: the Doppler correction improves the velocity estimate")
   const SyntheticScene yard = SyntheticScene::Yard();
   internal::RadarModel model;
   model.rays_per_azimuth = 2;
-  const cloud::PointCloud scan = internal::SimulateRadar(
-      yard, WnoaInterpolator(prev, truth), T_rs, 1'600'000'000'250'000, model);
+  const cloud::PointCloud scan = internal::SimulateRadar(yard, WnoaInterpolator(prev, truth), T_rs,
+                                                         1'600'000'000'250'000, model);
   REQUIRE(scan.size() > 600);
   cloud::VoxelHashMap map({5.0, 200, 0.0});
   for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
   TrajectoryState guess = prev;
-  guess.T_rk = SE3::Exp(Twist(0.5, 0.3, 0.0, 0.0, 0.0, 0.02)) * SE3::Exp(0.25 * prev.w) *
-               prev.T_rk;
+  guess.T_rk = SE3::Exp(Twist(0.5, 0.3, 0.0, 0.0, 0.0, 0.02)) * SE3::Exp(0.25 * prev.w) * prev.T_rk;
   guess.w += Twist(-2.0, 0.0, 0.0, 0.0, 0.0, 0.05);
 
   auto run = [&](bool doppler) {
@@ -191,7 +191,8 @@ namespace {
 // The same scan with every point given its own time (offsets of a nanosecond).
 cloud::PointCloud WithUniqueTimes(const cloud::PointCloud& scan) {
   cloud::PointCloud out = scan;
-  for (size_t j = 0; j < out.points.size(); ++j) out.points[j].dt_s += 1e-9 * static_cast<double>(j % 1000);
+  for (size_t j = 0; j < out.points.size(); ++j)
+    out.points[j].dt_s += 1e-9 * static_cast<double>(j % 1000);
   return out;
 }
 
@@ -257,8 +258,9 @@ void CheckGradient(CtIcp* icp, const CtIcpProblem& pb, const TrajectoryState& at
     a.w += d.tail<6>();
     b.T_rk = SE3::Exp(-d.head<6>()) * at.T_rk;
     b.w -= d.tail<6>();
-    num[i] = (icp->Linearize(pb, a, gates)->robust_cost - icp->Linearize(pb, b, gates)->robust_cost) /
-             (2 * h);
+    num[i] =
+        (icp->Linearize(pb, a, gates)->robust_cost - icp->Linearize(pb, b, gates)->robust_cost) /
+        (2 * h);
   }
   const Vector12d& grad = lin->measurements.b;
   CHECK((grad - num).norm() < 1e-4 * num.norm());
@@ -273,9 +275,14 @@ TEST_CASE("CT-ICP measurement gradients (pose, velocity, Doppler) match numeric 
   off.T_rk = SE3::Exp(Twist(0.05, -0.03, 0.02, 0.004, -0.003, 0.008)) * c.truth.T_rk;
   off.w += Twist(0.5, -0.3, 0.1, 0.02, 0.01, -0.05);
   CtIcp lidar(CtIcpConfig::Lidar());
-  SUBCASE("lidar, grouped times") { CheckGradient(&lidar, {&sparse, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0}); }
+  // A wide planar gate, so no point crosses it within the finite-difference step.
+  SUBCASE("lidar, grouped times") {
+    CheckGradient(&lidar, {&sparse, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0});
+  }
   const cloud::PointCloud unique = WithUniqueTimes(sparse);
-  SUBCASE("lidar, one point per time") { CheckGradient(&lidar, {&unique, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0}); }
+  SUBCASE("lidar, one point per time") {
+    CheckGradient(&lidar, {&unique, c.T_rs, c.prev, off, &c.map}, off, {1.0, 100.0});
+  }
 
   const SE3 T_rs(geometry::SO3::RotZ(0.02), Eigen::Vector3d(0.3, 0.1, 1.0));
   TrajectoryState prev, truth;
@@ -296,9 +303,13 @@ TEST_CASE("CT-ICP measurement gradients (pose, velocity, Doppler) match numeric 
   roff.T_rk = SE3::Exp(Twist(0.1, -0.05, 0.0, 0.0, 0.0, 0.01)) * truth.T_rk;
   roff.w += Twist(1.0, -0.3, 0.0, 0.0, 0.0, 0.05);
   CtIcp radar(CtIcpConfig::Radar());
-  SUBCASE("radar with Doppler, grouped times") { CheckGradient(&radar, {&scan, T_rs, prev, roff, &map}, roff, {5.0, 5.0}); }
+  SUBCASE("radar with Doppler, grouped times") {
+    CheckGradient(&radar, {&scan, T_rs, prev, roff, &map}, roff, {5.0, 5.0});
+  }
   const cloud::PointCloud runique = WithUniqueTimes(scan);
-  SUBCASE("radar with Doppler, one point per time") { CheckGradient(&radar, {&runique, T_rs, prev, roff, &map}, roff, {5.0, 5.0}); }
+  SUBCASE("radar with Doppler, one point per time") {
+    CheckGradient(&radar, {&runique, T_rs, prev, roff, &map}, roff, {5.0, 5.0});
+  }
 }
 
 }  // namespace

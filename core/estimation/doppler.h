@@ -3,6 +3,9 @@
 // with a = q / |q| and w the body velocity (varpi) of the prior. D q^odot Ad(T_sr) w is the
 // apparent velocity of a static point q in the sensor frame, so dq moves q along its
 // ray by beta times its radial velocity. The corrected point is q + dq.
+// A sensor consistent with this model reports q_meas = q_true - dq(q_true): driving forward,
+// targets ahead appear farther and targets behind nearer, both by beta * speed. dq depends on
+// q only through its direction, so q_meas + dq(q_meas) = q_true exactly.
 #pragma once
 
 #include <Eigen/Core>

@@ -40,8 +40,7 @@ TEST_CASE("driving towards a target moves it along the ray by beta times the spe
   // A pure rotation about the sensor has no radial component.
   Vector6d spin = Vector6d::Zero();
   spin[5] = 0.5;
-  CHECK(ComputeDopplerCorrection(Eigen::Vector3d(20, 5, 0), Ad, spin, 0.049).dq_s.norm() <
-        1e-12);
+  CHECK(ComputeDopplerCorrection(Eigen::Vector3d(20, 5, 0), Ad, spin, 0.049).dq_s.norm() < 1e-12);
 }
 
 }  // namespace

@@ -1,9 +1,9 @@
 #include "core/estimation/icp.h"
 
-#include <Eigen/LU>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include <Eigen/LU>
 #include <cmath>
 #include <deque>
 #include <string>
@@ -57,8 +57,7 @@ Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3
   result.num_points = source.size();
   std::deque<std::pair<double, double>> recent;
   for (int iter = 0; iter < config.max_iterations; ++iter) {
-    const AssociationGates& g = iter < config.first_num_steps ? config.initial_gates
-                                                              : config.gates;
+    const AssociationGates& g = iter < config.first_num_steps ? config.initial_gates : config.gates;
     const float max_pair = static_cast<float>(g.max_pairing_dist_m);
     const Accumulator acc = tbb::parallel_reduce(
         tbb::blocked_range<size_t>(0, source.size(), 512), Accumulator{},

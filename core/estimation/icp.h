@@ -50,7 +50,7 @@ struct IcpResult {
   size_t num_points = 0;
   size_t num_matched = 0;  // in the last iteration
   double matched_fraction = 0.0;
-  double rmse_m = 0.0;     // of matched point-to-point distances, last iteration
+  double rmse_m = 0.0;  // of matched point-to-point distances, last iteration
 };
 
 Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3d> source,

@@ -77,7 +77,8 @@ TEST_CASE("pose prior Jacobian matches numeric differentiation") {
     Vector6d d = Vector6d::Zero();
     d[i] = 1e-6;
     const Vector6d num = (EvaluatePosePrior(check, SE3::Exp(d) * T).e -
-                          EvaluatePosePrior(check, SE3::Exp(-d) * T).e) / 2e-6;
+                          EvaluatePosePrior(check, SE3::Exp(-d) * T).e) /
+                         2e-6;
     CHECK((pe.J.col(i) - num).norm() < 1e-6);
   }
 }

@@ -98,8 +98,8 @@ WnoaInterpolator::Coefficients WnoaInterpolator::CoefficientsAt(double t_s) cons
 }
 
 void WnoaInterpolator::Local(const Coefficients& c, Vector6d* xi, Vector6d* xi_dot,
-                             Matrix6x12d* dxi_dx1, Matrix6x12d* dxi_dx2,
-                             Matrix6x12d* dxidot_dx1, Matrix6x12d* dxidot_dx2) const {
+                             Matrix6x12d* dxi_dx1, Matrix6x12d* dxi_dx2, Matrix6x12d* dxidot_dx1,
+                             Matrix6x12d* dxidot_dx2) const {
   *xi = c.lam12 * s1_.w + c.psi11 * xi21_ + c.psi12 * g_;
   if (xi_dot) *xi_dot = c.lam22 * s1_.w + c.psi21 * xi21_ + c.psi22 * g_;
   if (dxi_dx1) {
@@ -116,9 +116,7 @@ void WnoaInterpolator::Local(const Coefficients& c, Vector6d* xi, Vector6d* xi_d
 
 SE3 WnoaInterpolator::Pose(double t_s) const { return Pose(t_s, nullptr, nullptr); }
 
-Vector6d WnoaInterpolator::Velocity(double t_s) const {
-  return Velocity(t_s, nullptr, nullptr);
-}
+Vector6d WnoaInterpolator::Velocity(double t_s) const { return Velocity(t_s, nullptr, nullptr); }
 
 SE3 WnoaInterpolator::Pose(double t_s, Matrix6x12d* dT_dx1, Matrix6x12d* dT_dx2) const {
   if (span_s_ < kMinSpan_s || t_s >= s2_.t_s) {
@@ -147,8 +145,7 @@ SE3 WnoaInterpolator::Pose(double t_s, Matrix6x12d* dT_dx1, Matrix6x12d* dT_dx2)
   return T_tau1 * s1_.T_rk;
 }
 
-Vector6d WnoaInterpolator::Velocity(double t_s, Matrix6x12d* dw_dx1,
-                                    Matrix6x12d* dw_dx2) const {
+Vector6d WnoaInterpolator::Velocity(double t_s, Matrix6x12d* dw_dx1, Matrix6x12d* dw_dx2) const {
   if (span_s_ < kMinSpan_s || t_s >= s2_.t_s || t_s <= s1_.t_s) {
     const bool second = span_s_ < kMinSpan_s || t_s >= s2_.t_s;
     if (dw_dx1) dw_dx1->setZero();

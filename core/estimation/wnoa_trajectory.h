@@ -24,8 +24,8 @@ using Matrix12d = Eigen::Matrix<double, 12, 12>;
 using Matrix6x12d = Eigen::Matrix<double, 6, 12>;
 
 struct TrajectoryState {
-  double t_s = 0.0;  // time of the state, seconds
-  SE3 T_rk;          // robot pose relative to the reference frame
+  double t_s = 0.0;               // time of the state, seconds
+  SE3 T_rk;                       // robot pose relative to the reference frame
   Vector6d w = Vector6d::Zero();  // varpi, see the header comment
 };
 
@@ -70,7 +70,7 @@ class WnoaInterpolator {
 
  private:
   struct Coefficients {
-    double lam12, lam22;           // Lambda blocks acting on gamma1 = [0; w1]
+    double lam12, lam22;  // Lambda blocks acting on gamma1 = [0; w1]
     double psi11, psi12, psi21, psi22;
   };
   Coefficients CoefficientsAt(double t_s) const;
@@ -80,8 +80,8 @@ class WnoaInterpolator {
 
   TrajectoryState s1_, s2_;
   double span_s_;
-  Vector6d xi21_;      // ln(T2 T1^-1)
-  Vector6d g_;         // J^-1(xi21) w2
+  Vector6d xi21_;  // ln(T2 T1^-1)
+  Vector6d g_;     // J^-1(xi21) w2
   Matrix6x12d dxi21_dx1_, dxi21_dx2_, dg_dx1_, dg_dx2_;
 };
 

@@ -80,9 +80,11 @@ TEST_CASE("prior error Jacobians match numeric differentiation") {
       Vector12d d = Vector12d::Zero();
       d[i] = kStep;
       N1.col(i) = (EvaluateWnoaPrior(Perturbed(p.s1, d), p.s2).e -
-                   EvaluateWnoaPrior(Perturbed(p.s1, -d), p.s2).e) / (2 * kStep);
+                   EvaluateWnoaPrior(Perturbed(p.s1, -d), p.s2).e) /
+                  (2 * kStep);
       N2.col(i) = (EvaluateWnoaPrior(p.s1, Perturbed(p.s2, d)).e -
-                   EvaluateWnoaPrior(p.s1, Perturbed(p.s2, -d)).e) / (2 * kStep);
+                   EvaluateWnoaPrior(p.s1, Perturbed(p.s2, -d)).e) /
+                  (2 * kStep);
     }
     CHECK((pe.J1 - N1).norm() < 1e-5 * (1.0 + N1.norm()));
     CHECK((pe.J2 - N2).norm() < 1e-5 * (1.0 + N2.norm()));

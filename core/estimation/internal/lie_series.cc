@@ -51,12 +51,30 @@ std::array<double, kTerms> JacobianCoefficients() {
 
 std::array<double, kTerms> InverseJacobianCoefficients() {
   // B_n / n! with Bernoulli numbers B_1 = -1/2 (J^-1 = sum B_n/n! X^n).
-  const double bernoulli[kTerms] = {1.0,          -0.5,   1.0 / 6.0,        0.0,
-                                    -1.0 / 30.0,  0.0,    1.0 / 42.0,       0.0,
-                                    -1.0 / 30.0,  0.0,    5.0 / 66.0,       0.0,
-                                    -691.0 / 2730.0, 0.0, 7.0 / 6.0,        0.0,
-                                    -3617.0 / 510.0, 0.0, 43867.0 / 798.0,  0.0,
-                                    -174611.0 / 330.0, 0.0, 854513.0 / 138.0, 0.0};
+  const double bernoulli[kTerms] = {1.0,
+                                    -0.5,
+                                    1.0 / 6.0,
+                                    0.0,
+                                    -1.0 / 30.0,
+                                    0.0,
+                                    1.0 / 42.0,
+                                    0.0,
+                                    -1.0 / 30.0,
+                                    0.0,
+                                    5.0 / 66.0,
+                                    0.0,
+                                    -691.0 / 2730.0,
+                                    0.0,
+                                    7.0 / 6.0,
+                                    0.0,
+                                    -3617.0 / 510.0,
+                                    0.0,
+                                    43867.0 / 798.0,
+                                    0.0,
+                                    -174611.0 / 330.0,
+                                    0.0,
+                                    854513.0 / 138.0,
+                                    0.0};
   std::array<double, kTerms> c{};
   double factorial = 1.0;  // n!
   for (int n = 0; n < kTerms; ++n) {

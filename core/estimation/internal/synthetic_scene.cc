@@ -35,9 +35,9 @@ SyntheticScene SyntheticScene::Yard() {
   s.rects.push_back({0, 25.0, Eigen::Vector2d(-18, 0), Eigen::Vector2d(18, 6)});
   s.rects.push_back({1, -18.0, Eigen::Vector2d(-25, 0), Eigen::Vector2d(25, 6)});
   s.rects.push_back({1, 18.0, Eigen::Vector2d(-25, 0), Eigen::Vector2d(25, 6)});
-  const double pillars[][4] = {{-12, 6, 1.0, 3.0},  {-4, -9, 1.5, 2.0}, {6, 8, 1.0, 4.0},
-                               {14, -5, 2.0, 2.5},  {2, -14, 1.0, 3.0}, {-18, -10, 1.2, 5.0},
-                               {19, 12, 1.0, 3.5},  {-7, 13, 2.5, 1.5}, {10, 1, 0.8, 3.0}};
+  const double pillars[][4] = {{-12, 6, 1.0, 3.0}, {-4, -9, 1.5, 2.0}, {6, 8, 1.0, 4.0},
+                               {14, -5, 2.0, 2.5}, {2, -14, 1.0, 3.0}, {-18, -10, 1.2, 5.0},
+                               {19, 12, 1.0, 3.5}, {-7, 13, 2.5, 1.5}, {10, 1, 0.8, 3.0}};
   for (const auto& p : pillars) {
     AddBox(&s.rects, Eigen::Vector3d(p[0], p[1], 0.0),
            Eigen::Vector3d(p[0] + p[2], p[1] + 0.7 * p[2], p[3]));
@@ -102,8 +102,9 @@ cloud::PointCloud SimulateLidar(const SyntheticScene& scene, const WnoaInterpola
     for (int k = 0; k < model.num_beams; ++k) {
       const double dt_k = dt + k * model.beam_time_offset_s;
       const SE3 T_ks = truth.Pose(stamp_s + dt_k).Inverse() * T_rs;
-      const double el = model.min_elevation_rad + (model.max_elevation_rad - model.min_elevation_rad) *
-                                                      k / std::max(1, model.num_beams - 1);
+      const double el =
+          model.min_elevation_rad + (model.max_elevation_rad - model.min_elevation_rad) * k /
+                                        std::max(1, model.num_beams - 1);
       const Eigen::Vector3d d_s(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
                                 std::sin(el));
       Eigen::Vector3d n_k;
@@ -135,8 +136,8 @@ cloud::PointCloud SimulateRadar(const SyntheticScene& scene, const WnoaInterpola
     const SE3 T_ks = truth.Pose(t).Inverse() * T_rs;
     const Vector6d w = truth.Velocity(t);
     for (int k = 0; k < model.rays_per_azimuth; ++k) {
-      const double a = az + (k + 0.5 - 0.5 * model.rays_per_azimuth) *
-                                (0.9 * kPi / 180.0) / model.rays_per_azimuth;
+      const double a = az + (k + 0.5 - 0.5 * model.rays_per_azimuth) * (0.9 * kPi / 180.0) /
+                                model.rays_per_azimuth;
       const Eigen::Vector3d d_s(std::cos(a), std::sin(a), 0.0);
       const double range = scene.Cast(T_ks.Translation(), T_ks.Rotation() * d_s, nullptr);
       if (range <= 2.0 || range > model.max_range_m) continue;
