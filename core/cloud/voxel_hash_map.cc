@@ -5,6 +5,14 @@
 #include <limits>
 
 namespace whiteout::cloud {
+namespace {
+
+// Finite and within the int32 voxel index range for any sane voxel size.
+bool Indexable(const Eigen::Vector3f& p) {
+  return p.allFinite() && p.cwiseAbs().maxCoeff() < 1e8f;
+}
+
+}  // namespace
 
 VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
     : config_(config), inv_voxel_(static_cast<float>(1.0 / config.voxel_size_m)) {
@@ -68,7 +76,7 @@ void VoxelHashMap::Rehash(size_t num_slots) {
 }
 
 bool VoxelHashMap::Add(const MapPoint& p) {
-  if (!p.position.allFinite()) return false;
+  if (!Indexable(p.position)) return false;
   const int32_t b = FindOrInsert(KeyOf(p.position));
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   int32_t& count = counts_[static_cast<size_t>(b)];
@@ -116,6 +124,7 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
 
 VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max_distance_m) const {
   Neighbor best;
+  if (!Indexable(q)) return best;
   float best_sq = max_distance_m * max_distance_m;
   const Key k = KeyOf(q);
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <random>
 
 namespace whiteout::cloud {
@@ -48,6 +49,18 @@ TEST_CASE("voxels cap their point count and enforce the minimum spacing") {
   CHECK(map.Add(At(1.1f, 0.1f, 0.1f)));        // next voxel
   CHECK(map.NumPoints() == 4);
   CHECK(map.NumVoxels() == 2);
+}
+
+TEST_CASE("non-finite or absurd points are neither stored nor queried") {
+  VoxelHashMap map({1.0, 4, 0.0});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  CHECK_FALSE(map.Add(At(nan, 0.0f, 0.0f)));
+  CHECK_FALSE(map.Add(At(3e9f, 0.0f, 0.0f)));
+  CHECK(map.Add(At(0.5f, 0.5f, 0.5f)));
+  CHECK(map.Nearest(Eigen::Vector3f(nan, 0.5f, 0.5f), 1.0f).point == nullptr);
+  CHECK(map.Nearest(Eigen::Vector3f(0.5f, std::numeric_limits<float>::infinity(), 0.5f), 1.0f)
+            .point == nullptr);
+  CHECK(map.NumPoints() == 1);
 }
 
 TEST_CASE("removing far points keeps the near ones findable") {

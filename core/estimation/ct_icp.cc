@@ -200,9 +200,14 @@ Status CtIcp::Prepare(const CtIcpProblem& pb) {
 
   // Points grouped by their time: every point of one azimuth (radar) or firing (lidar)
   // shares one interpolated pose, and its Jacobian is applied once per group.
-  const size_t n = scan.size();
-  order_.resize(n);
-  for (size_t j = 0; j < n; ++j) order_[j] = j;
+  // Points with a non-finite position or time are left out.
+  order_.clear();
+  for (size_t j = 0; j < scan.size(); ++j) {
+    const cloud::CloudPoint& p = scan.points[j];
+    if (p.position.allFinite() && std::isfinite(p.dt_s)) order_.push_back(j);
+  }
+  const size_t n = order_.size();
+  if (n == 0) return Error{"CT-ICP: the scan has no finite points"};
   std::stable_sort(order_.begin(), order_.end(),
                    [&](size_t a, size_t b) { return scan.points[a].dt_s < scan.points[b].dt_s; });
   q_s_.resize(n);
@@ -277,7 +282,7 @@ Result<CtIcpLinearization> CtIcp::Linearize(const CtIcpProblem& pb, const Trajec
 
 Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   if (auto st = Prepare(pb); !st.ok()) return st.error();
-  const size_t n = pb.scan->size();
+  const size_t n = order_.size();
   const double stamp_s = pb.scan->StampSeconds();
   const std::array<bool, 12> free = FreeDims(config_.planar_motion);
   const Matrix12d prior_info = WnoaInformation(qc_, stamp_s - pb.previous.t_s);

@@ -3,6 +3,7 @@
 #include <doctest/doctest.h>
 
 #include <cstdio>
+#include <limits>
 #include <vector>
 
 #include "core/estimation/icp.h"
@@ -128,6 +129,13 @@ TEST_CASE("CT-ICP rejects bad problems with a message") {
   CHECK_FALSE(ct.Run({&empty, c.T_rs, c.prev, c.truth, &c.map}).ok());
   cloud::VoxelHashMap no_map;
   CHECK_FALSE(ct.Run({&c.scan, c.T_rs, c.prev, c.truth, &no_map}).ok());
+  // Non-finite points are skipped, not fatal.
+  cloud::PointCloud dirty = c.scan;
+  dirty.points[3].position.x() = std::numeric_limits<float>::quiet_NaN();
+  dirty.points[7].dt_s = std::numeric_limits<double>::infinity();
+  const auto skipped = ct.Run({&dirty, c.T_rs, c.prev, c.truth, &c.map});
+  REQUIRE(skipped.ok());
+  CHECK(skipped->num_points == c.scan.size() - 2);
   TrajectoryState late = c.prev;
   late.t_s = c.truth.t_s + 1.0;
   const auto r = ct.Run({&c.scan, c.T_rs, late, c.truth, &c.map});
