@@ -3,6 +3,7 @@
 // Reports sweeps per second, points per sweep, and the same under snow.
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 
@@ -80,6 +81,7 @@ int main(int argc, char** argv) {
     size_t points = 0, particle = 0, near5 = 0;
     std::vector<sim::LidarEchoSource> src;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int i = 0; i < kSweeps; ++i) {
       const auto& rec = (*poses)[static_cast<size_t>(100 + i * 250) % poses->size()];
       const auto scan = lidar.Sweep(rec.t_us, pose_at, static_cast<uint64_t>(i), &src);
@@ -92,9 +94,10 @@ int main(int argc, char** argv) {
       }
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("lidar_bench %s: %d sweeps in %.2f s = %.1f sweeps/s, %.0f points/sweep "
+    const double cpu_ms = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / kSweeps;
+    std::printf("lidar_bench %s: %d sweeps in %.2f s = %.1f sweeps/s, %.0f ms CPU/sweep, %.0f points/sweep "
                 "(%.0f from particles/fog, %.0f%% of them within 5 m; world %zu triangles)\n",
-                c.name, kSweeps, s, kSweeps / s, double(points) / kSweeps,
+                c.name, kSweeps, s, kSweeps / s, cpu_ms, double(points) / kSweeps,
                 double(particle) / kSweeps, particle ? 100.0 * near5 / particle : 0.0,
                 (*world)->num_triangles());
   }
