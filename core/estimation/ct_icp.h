@@ -26,6 +26,8 @@ struct CtIcpConfig {
   Vector6d qc_diag = (Vector6d() << 50, 50, 50, 5, 5, 5).finished();
   int max_iterations = 50;
   int first_num_steps = 2;  // iterations that use initial_gates
+  // The map finds neighbours only within its voxel size (27-voxel search), so a pairing
+  // distance larger than the map's voxel_size_m is capped by it in practice.
   AssociationGates initial_gates{3.0, 1.0};
   AssociationGates gates{1.0, 0.3};
   double info_floor = 1e-5;          // point-to-plane: s n n^T + info_floor I
