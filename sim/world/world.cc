@@ -158,6 +158,7 @@ std::optional<SurfaceHit> World::FirstHit(const Eigen::Vector3f& origin_local,
   hit.cos_incidence = len > 0 ? std::abs(n.dot(dir_unit)) / len : 1.0;
   hit.material_id = impl_->geometry_material[rh.hit.geomID];
   hit.geometry_id = impl_->primitive_object[rh.hit.geomID][rh.hit.primID];
+  if (len > 0) hit.normal_local = (n.dot(dir_unit) > 0 ? -n : n) / len;
   return hit;
 }
 
@@ -205,6 +206,7 @@ void World::FirstHitPacket(const Eigen::Vector3f& origin_local,
       hit.cos_incidence = len > 0 ? std::abs(nrm.dot(dirs[base + i])) / len : 1.0;
       hit.material_id = impl_->geometry_material[g];
       hit.geometry_id = impl_->primitive_object[g][rh.hit.primID[i]];
+      if (len > 0) hit.normal_local = (nrm.dot(dirs[base + i]) > 0 ? -nrm : nrm) / len;
       o = hit;
     }
   }

@@ -28,6 +28,8 @@ struct SurfaceHit {
   double cos_incidence;  // |dot(ray dir, surface normal)|
   int material_id;       // index for World::material()
   unsigned geometry_id;  // which object (for tests / debugging): index into World::objects()
+  // Added member: unit surface normal (local frame), turned to face the ray's origin.
+  Eigen::Vector3f normal_local = Eigen::Vector3f::UnitZ();
 };
 
 // What kind of thing an object is (tests and debugging; materials carry the physics).

@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -188,6 +190,36 @@ TEST_CASE("FirstHitPacket agrees with FirstHit ray by ray") {
     CHECK(out[i]->geometry_id == single->geometry_id);
   }
   CHECK(hits > 100);
+}
+
+TEST_CASE("ICP has structure in every direction: surface normals span all three axes") {
+  // Lidar-like rays from points along the route; the translational point-to-plane
+  // information sum(n n^T) must be well conditioned (along-track included) everywhere.
+  for (uint64_t seed : {7u, 8u}) {
+    WorldConfig c = TestConfig();
+    c.seed = seed;
+    const auto w = BuildOrDie(c);
+    for (size_t i = 20; i < c.centerline_enu.size() - 20; i += 50) {
+      const Eigen::Vector3f o = (c.centerline_enu[i] - c.origin_enu).cast<float>();
+      Eigen::Matrix3d info = Eigen::Matrix3d::Zero();
+      for (int a = 0; a < 360; ++a) {
+        for (int e = -20; e <= 10; e += 2) {
+          const float az = a * float(M_PI) / 180.f, el = e * float(M_PI) / 180.f;
+          const Eigen::Vector3f d(std::cos(az) * std::cos(el), std::sin(az) * std::cos(el), std::sin(el));
+          auto hit = w->FirstHit(o, d, 1.f, 80.f);
+          if (!hit) continue;
+          CHECK(std::abs(hit->normal_local.norm() - 1.f) < 1e-4f);
+          CHECK(hit->normal_local.dot(d) <= 1e-6f);  // faces the sensor
+          CHECK(std::abs(hit->normal_local.dot(d)) == doctest::Approx(hit->cos_incidence).epsilon(1e-4));
+          const Eigen::Vector3d n = hit->normal_local.cast<double>();
+          info += n * n.transpose();
+        }
+      }
+      const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(info).eigenvalues();
+      MESSAGE("seed " << seed << " route point " << i << ": normal information eigenvalues " << ev.transpose());
+      CHECK(ev(0) / ev(2) > 0.05);
+    }
+  }
 }
 
 TEST_CASE("AllHits sees past the first surface, in increasing range") {
