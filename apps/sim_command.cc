@@ -2,7 +2,7 @@
 //              [--weather clear|snow:<mm/h>|rain:<mm/h>|fog:<alpha>]
 //              [--block-lidar <from_deg>:<width_deg>] [--season summer|winter] [--seed N]
 //              [--world-seed N] [--change-seed N] [--calib DIR] [--sensors lidar,radar]
-//              [--lateral-offset-m X]
+//              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
@@ -71,6 +71,8 @@ int RunSimCommand(int argc, char** argv) {
       {"calib", true, false, "folder with T_applanix_lidar.txt and T_radar_lidar.txt"},
       {"sensors", true, false, "lidar,radar | lidar | radar (default lidar,radar)"},
       {"lateral-offset-m", true, false, "synthetic route only: drive this far right of the path"},
+      {"no-motion-distortion", false, false, "ablation: render each frame from its stamp pose"},
+      {"no-doppler", false, false, "ablation: no Doppler range shift in the radar"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -119,6 +121,8 @@ int RunSimCommand(int argc, char** argv) {
     if (*v < 0) return fail(fmt::format("--{} must be >= 0, not {}", name, *v), 2);
     *dst = uint64_t(*v);
   }
+  options.motion_distortion = !args->Has("no-motion-distortion");
+  if (args->Has("no-doppler")) options.radar.doppler_beta_s = 0.0;
   const std::string which = args->GetOr("sensors", "lidar,radar");
   if (which == "lidar,radar" || which == "radar,lidar") {
   } else if (which == "lidar") {

@@ -87,7 +87,7 @@ Result<boreas::LidarScan> SimulatedSequence::Lidar(size_t index) const {
   const int64_t stamp = lidar_times_[index];
   const geometry::SE3 T_local_enu = this->T_local_enu();
   LidarPoseAt pose = [&](double t_s) {
-    const int64_t t_us = int64_t(std::llround(t_s * 1e6));
+    const int64_t t_us = options_.motion_distortion ? int64_t(std::llround(t_s * 1e6)) : stamp;
     return T_local_enu * route_.trajectory.LidarStateAt(t_us).T_enu_sensor;
   };
   return lidar_->Sweep(stamp, pose, FrameSeed(kLidarSalt, stamp));
@@ -101,7 +101,8 @@ Result<boreas::RadarScan> SimulatedSequence::Radar(size_t index) const {
   const geometry::SE3 T_local_enu = this->T_local_enu();
   const geometry::SE3 T_lidar_radar = route_.T_lidar_radar();
   RadarMotionFn motion = [&](int64_t t_us) {
-    const SensorState s = route_.trajectory.StateAt(t_us, T_lidar_radar);
+    const SensorState s =
+        route_.trajectory.StateAt(options_.motion_distortion ? t_us : stamp, T_lidar_radar);
     return RadarMotion{T_local_enu * s.T_enu_sensor, s.velocity_enu};
   };
   return radar_->Simulate(*radar_scene_, motion, stamp, FrameSeed(kRadarSalt, stamp), radar_weather_);

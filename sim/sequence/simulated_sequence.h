@@ -32,6 +32,9 @@ struct SimulationOptions {
   LidarConfig lidar;                // its weather is replaced by `weather`
   bool with_lidar = true;
   bool with_radar = true;
+  // Ablations: false renders every azimuth / firing from the frame-stamp pose (no motion
+  // distortion); Doppler is switched off with radar.doppler_beta_s = 0.
+  bool motion_distortion = true;
 };
 
 class SimulatedSequence final : public sensors::Sequence {

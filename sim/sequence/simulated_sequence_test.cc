@@ -117,12 +117,10 @@ TEST_CASE("ground truth is exactly the pose each frame was rendered with") {
   CHECK(on_ground > 0.8 * n);
 }
 
-TEST_CASE("radar targets found by the real detector sit on the World's surfaces") {
-  // End to end through the reader-side conventions: azimuth direction (x = r cos, y = r sin
-  // in the radar frame), per-azimuth times, the radar extrinsic and the Doppler sign.
-  auto seq = SimulatedSequence::Create(ShortRoute(), SmallOptions(4));
-  REQUIRE(seq.ok());
-  const SimulatedSequence& s = **seq;
+// Fraction of the strong BFAR targets of radar frame 1 that lie within 0.5 m of a
+// (non-ground) surface in their beam, each target placed with the pose at its azimuth's
+// time (or at the frame stamp when per_azimuth_pose is false).
+double TargetsOnSurfaces(const SimulatedSequence& s, bool per_azimuth_pose, int* count) {
   const Route& r = s.route();
   auto scan = s.Radar(1);
   REQUIRE(scan.ok());
@@ -137,7 +135,8 @@ TEST_CASE("radar targets found by the real detector sit on the World's surfaces"
     // Strong targets only (about 20 dB over the noise floor): weak detections include BFAR
     // false alarms on speckled noise and ground returns of the downward part of the fan.
     if (p.intensity < 0.3f) continue;
-    const int64_t t = scan->stamp_us + int64_t(std::llround(p.dt_s * 1e6));
+    const int64_t t = per_azimuth_pose ? scan->stamp_us + int64_t(std::llround(p.dt_s * 1e6))
+                                       : scan->stamp_us;
     const SensorState st = r.trajectory.StateAt(t, r.T_lidar_radar());
     const geometry::SE3 T_local_radar = s.T_local_enu() * st.T_enu_sensor;
     const Eigen::Vector3d a_radar = p.position.cast<double>().normalized();
@@ -146,7 +145,7 @@ TEST_CASE("radar targets found by the real detector sit on the World's surfaces"
     // Is there a surface at that range (plus the Doppler shift) anywhere in the vertical
     // fan of that azimuth? Low objects (cars, hedges, curbs) are seen only by the
     // downward rays; foliage lets later surfaces through.
-    const double doppler = 0.049 * st.velocity_enu.dot(a_local);
+    const double doppler = s.options().radar.doppler_beta_s * st.velocity_enu.dot(a_local);
     const double az = std::atan2(a_radar.y(), a_radar.x());
     bool found = false;
     for (double e_deg = -12; e_deg <= 8 && !found; e_deg += 0.5) {
@@ -164,12 +163,32 @@ TEST_CASE("radar targets found by the real detector sit on the World's surfaces"
     ++n;
     if (found) ++on_surface;
   }
-  MESSAGE(on_surface, " of ", n, " strong BFAR targets within 0.5 m of a surface in their beam");
-  // The rest: double-bounce ghosts and range sidelobes of the strongest returns.
+  *count = n;
+  return n ? double(on_surface) / n : 0.0;
+}
+
+TEST_CASE("radar targets found by the real detector sit on the World's surfaces") {
+  // End to end through the reader-side conventions: azimuth direction (x = r cos, y = r sin
+  // in the radar frame), per-azimuth times, the radar extrinsic and the Doppler sign.
+  auto seq = SimulatedSequence::Create(ShortRoute(), SmallOptions(4));
+  REQUIRE(seq.ok());
+  int n = 0;
+  const double f = TargetsOnSurfaces(**seq, true, &n);
+  MESSAGE((f * 100), " % of ", n, " strong BFAR targets within 0.5 m of a surface in their beam");
   REQUIRE(n > 20);
-  // Measured 198 of 216 (92 %); with the azimuth mirrored (a sign error in the angle
-  // convention) it falls to 32 %.
-  CHECK(on_surface > 0.8 * n);
+  // Measured 92 % (198 of 216); with the azimuth mirrored (a sign error in the angle
+  // convention) it falls to 32 %. The rest: double-bounce ghosts and range sidelobes.
+  CHECK(f > 0.8);
+
+  // Ablation: without motion distortion every azimuth is rendered from the stamp pose,
+  // and without Doppler the ranges are unshifted.
+  SimulationOptions still = SmallOptions(4);
+  still.motion_distortion = false;
+  still.radar.doppler_beta_s = 0.0;
+  auto frozen = SimulatedSequence::Create(ShortRoute(), still);
+  REQUIRE(frozen.ok());
+  CHECK(TargetsOnSurfaces(**frozen, false, &n) > 0.8);
+  CHECK((*frozen)->Radar(1)->power != (*seq)->Radar(1)->power);
 }
 
 TEST_CASE("written to disk and read back it is the same sequence; the folder passes the readers") {
