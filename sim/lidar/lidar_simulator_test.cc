@@ -115,6 +115,31 @@ TEST_CASE("range noise on a flat wall matches the configured sigma") {
   }
 }
 
+TEST_CASE("range noise grows as the echo weakens") {
+  // A dark wall at 150 m, just above the detection threshold, against the 10 m wall.
+  auto residual_sd = [](double x, int mat) {
+    const auto world = TestWorld(false, {{Eigen::Vector3d(x + 0.25, 0, -1), Eigen::Vector3d(0.5, 0.6 * x, 20), 0, mat}});
+    LidarSimulator lidar(*world, LidarConfig{});
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (uint64_t seed = 0; seed < 3; ++seed) {
+      const auto scan = lidar.Sweep(0, [](double) { return Static(); }, seed);
+      for (const auto& p : scan.points) {
+        const double r = Range(p), dx = p.x / r;
+        if (dx < 0.98 || std::abs(p.x - x) > 2.0) continue;
+        const double e = r - (x - 0.001) / dx;
+        sum += e, sum2 += e * e, ++n;
+      }
+    }
+    REQUIRE(n > 200);
+    return std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  };
+  const double near_sd = residual_sd(10, kMatPlaster), far_sd = residual_sd(150, kMatCarDark);
+  MESSAGE("range noise: bright wall 10 m " << near_sd << " m, dark wall 150 m " << far_sd << " m");
+  CHECK(near_sd == doctest::Approx(0.03).epsilon(0.1));
+  CHECK(far_sd > 2.0 * near_sd);
+}
+
 TEST_CASE("intensity follows albedo and incidence; weak far returns drop out") {
   // Dark and bright walls at increasing ranges, each seen across 20 deg of azimuth.
   auto wall = [](double x, int mat) {
