@@ -23,6 +23,32 @@ cc_test(
     deps = [":cli_args", "//third_party:doctest_main"],
 )
 
+# `whiteout sim`: a simulated Boreas sequence along a real or synthetic route.
+cc_library(
+    name = "sim_command",
+    srcs = ["sim_command.cc"],
+    deps = [
+        ":cli_args",
+        "//sensors/sequence:write_sequence",
+        "//sim/route",
+        "//sim/sequence",
+        "//sim/weather",
+        "@fmt",
+    ],
+    alwayslink = True,
+)
+
+cc_test(
+    name = "sim_command_test",
+    srcs = ["sim_command_test.cc"],
+    deps = [
+        ":sim_command",
+        "//sensors/sequence:boreas_folder",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
+
 cc_binary(
     name = "whiteout",
     srcs = [
@@ -31,7 +57,6 @@ cc_binary(
         "main.cc",
         "odometry_command.cc",
         "register_command.cc",
-        "sim_command.cc",
     ],
     deps = [
         ":cli_args",
@@ -45,10 +70,7 @@ cc_binary(
         "//eval:odometry_file",
         "//eval:odometry_report",
         "//sensors/sequence:boreas_folder",
-        "//sensors/sequence:write_sequence",
-        "//sim/route",
-        "//sim/sequence",
-        "//sim/weather",
+        ":sim_command",
         "@fmt",
         "@open3d",
     ],

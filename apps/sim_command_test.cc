@@ -1,0 +1,79 @@
+#include <doctest/doctest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "sensors/sequence/boreas_folder.h"
+#include "tests/support/shared_data.h"
+
+namespace whiteout::apps {
+int RunSimCommand(int argc, char** argv);
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int Run(std::vector<std::string> args) {
+  args.insert(args.begin(), "sim");
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  return whiteout::apps::RunSimCommand(int(argv.size()), argv.data());
+}
+
+fs::path Tmp(const std::string& name) {
+  const char* t = std::getenv("TEST_TMPDIR");
+  fs::path p = fs::path(t ? t : "/tmp") / name;
+  fs::remove_all(p);
+  return p;
+}
+
+TEST_CASE("whiteout sim writes a readable sequence for a window of the real drive") {
+  const fs::path out = Tmp("sim_cli_real");
+  const std::string drive = whiteout::testing::SharedDataPath("boreas-gt/boreas-2021-09-02-11-42").string();
+  const std::string calib = whiteout::testing::SharedDataPath("boreas-calib").string();
+  REQUIRE(Run({"--route", drive, "--calib", calib, "--start-m", "2000", "--length-m", "6",
+               "--weather", "rain:5", "--block-lidar", "0:90", "--season", "winter", "--seed",
+               "2", "--sensors", "radar", "--out", out.string()}) == 0);
+  auto f = whiteout::sensors::BoreasFolder::Open(out / "boreas-2021-09-02-11-42");
+  REQUIRE_MESSAGE(f.ok(), f.error().message);
+  const auto radar = (*f)->FrameTimes(whiteout::sensors::Sensor::kRadar);
+  CHECK(radar.size() >= 1);
+  CHECK((*f)->FrameTimes(whiteout::sensors::Sensor::kLidar).empty());
+  CHECK((*f)->GroundTruth(whiteout::sensors::Sensor::kRadar).size() == radar.size());
+  CHECK((*f)->Radar(0).ok());
+  // Refuses to overwrite a non-empty sequence folder.
+  CHECK(Run({"--route", drive, "--calib", calib, "--start-m", "2000", "--length-m", "6",
+             "--sensors", "radar", "--out", out.string()}) == 1);
+}
+
+TEST_CASE("bad values are usage errors (exit 2)") {
+  const std::string out = Tmp("sim_cli_bad").string();
+  const std::string calib = whiteout::testing::SharedDataPath("boreas-calib").string();
+  const std::vector<std::vector<std::string>> bad = {
+      {"--route", "synthetic", "--weather", "hail:3"},
+      {"--route", "synthetic", "--weather", "snow:-1"},
+      {"--route", "synthetic", "--block-lidar", "90"},
+      {"--route", "synthetic", "--season", "autumn"},
+      {"--route", "synthetic", "--seed", "abc"},
+      {"--route", "synthetic", "--length-m", "0"},
+      {"--route", "synthetic", "--sensors", "camera"},
+      {"--route", "/no/such/folder"},
+      {"--route", "synthetic", "--frobnicate", "1"},
+  };
+  for (auto args : bad) {
+    args.push_back("--calib");
+    args.push_back(calib);
+    args.push_back("--out");
+    args.push_back(out);
+    const std::string what = args[1] + " " + args[2] + " " + args[3];
+    CHECK_MESSAGE(Run(args) == 2, what);
+  }
+  CHECK_FALSE(fs::exists(out));
+  // Missing --out.
+  CHECK(Run({"--route", "synthetic"}) == 2);
+}
+
+}  // namespace
