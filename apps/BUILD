@@ -52,6 +52,7 @@ cc_test(
 cc_binary(
     name = "whiteout",
     srcs = [
+        "ablate_command.cc",
         "commands.cc",
         "eval_command.cc",
         "main.cc",
@@ -62,6 +63,7 @@ cc_binary(
         ":cli_args",
         ":command",
         "//apps/runner:odometry_runner",
+        "//apps/runner:simulated_odometry",
         "//core/base:atomic_file",
         "//core/cloud:voxel_hash_map",
         "//core/estimation:icp",
@@ -70,6 +72,9 @@ cc_binary(
         "//eval:odometry_file",
         "//eval:odometry_report",
         "//sensors/sequence:boreas_folder",
+        "//sim/route",
+        "//sim/sequence",
+        "//sim/weather",
         ":sim_command",
         "@fmt",
         "@open3d",

@@ -6,6 +6,7 @@
 namespace whiteout::apps {
 
 int RunOdometryCommand(int argc, char** argv);
+int RunAblateCommand(int argc, char** argv);
 int RunEvalCommand(int argc, char** argv);
 int RunRegisterCommand(int argc, char** argv);
 int RunSimCommand(int argc, char** argv);
@@ -15,6 +16,8 @@ std::span<const Command> AllCommands() {
       {"sim", "write a simulated Boreas sequence along a real or synthetic route", RunSimCommand},
       {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", RunOdometryCommand},
       {"register", "point-to-plane registration of two PLY clouds", RunRegisterCommand},
+      {"ablate", "odometry drift on a simulated real-route window: weather, blockage, "
+                 "Doppler and motion-compensation ablations", RunAblateCommand},
       {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,
        "the topometric map and pipeline (core/map, core/pipeline)"},
       {"repeat", "localize a sequence against a taught map", nullptr,

@@ -48,7 +48,10 @@ cc_library(
 cc_library(
     name = "simulated_odometry",
     srcs = ["simulated_odometry.cc"],
-    hdrs = ["simulated_odometry.h"],
+    hdrs = [
+        "cached_sequence.h",
+        "simulated_odometry.h",
+    ],
     deps = [
         ":odometry_runner",
         "//eval:odometry_benchmark",
