@@ -143,7 +143,7 @@ int RunAblateCommand(int argc, char** argv) {
     options.seed = static_cast<uint64_t>(*seed);
     auto seq = sim::SimulatedSequence::Create(*route, options);
     if (!seq.ok()) return fail(seq.error().message, 1);
-    const runner::RadarCachingSequence cached(**seq);
+    const runner::CachingSequence cached(**seq, /*cache_lidar=*/false, /*cache_radar=*/true);
 
     for (const Condition* c : group) {
       for (const bool lidar : {true, false}) {

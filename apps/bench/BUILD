@@ -14,3 +14,17 @@ cc_binary(
         "@open3d",
     ],
 )
+
+# Lidar and radar odometry, preprocessing included, on simulated frames of a real route.
+cc_binary(
+    name = "odometry_bench",
+    srcs = ["odometry_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        "//apps/runner:odometry_runner",
+        "//apps/runner:simulated_odometry",
+        "//sim/route",
+        "//sim/sequence",
+        "@fmt",
+    ],
+)

@@ -1,0 +1,71 @@
+// End-to-end odometry speed on simulated 128-beam sweeps and Navtech scans of a real
+// route window: frames are rendered first (not timed), then the runner's own timers
+// measure preprocessing + CT-ICP + map update per frame.
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <string>
+
+#include "apps/runner/cached_sequence.h"
+#include "apps/runner/odometry_runner.h"
+#include "sim/route/route.h"
+#include "sim/sequence/simulated_sequence.h"
+
+namespace {
+
+using namespace whiteout;
+
+int Run(const std::string& data_root) {
+  auto route = sim::LoadBoreasRoute(data_root + "/boreas-gt/boreas-2021-08-05-13-34",
+                                    data_root + "/boreas-calib", 1000.0, 120.0);
+  if (!route.ok()) {
+    fmt::print(stderr, "odometry_bench: {}\n", route.error().message);
+    return 1;
+  }
+  auto seq = sim::SimulatedSequence::Create(std::move(*route), sim::SimulationOptions{});
+  if (!seq.ok()) {
+    fmt::print(stderr, "odometry_bench: {}\n", seq.error().message);
+    return 1;
+  }
+  const runner::CachingSequence cached(**seq, true, true);
+  fmt::print("odometry on a simulated 120 m window of boreas-2021-08-05-13-34 (1000 m in)\n");
+  fmt::print("| sensor | frames | features a frame | preprocess ms | CT-ICP ms | map ms | "
+             "frames/s |\n|---|---|---|---|---|---|---|\n");
+  for (const bool lidar : {true, false}) {
+    const auto sensor = lidar ? sensors::Sensor::kLidar : sensors::Sensor::kRadar;
+    const size_t n = std::min<size_t>(lidar ? 100 : 60, cached.FrameTimes(sensor).size());
+    for (size_t i = 0; i < n; ++i) {  // render once, outside the timed runs
+      if (lidar ? !cached.Lidar(i).ok() : !cached.Radar(i).ok()) return 1;
+    }
+    const auto config = lidar ? runner::OdometryConfig::Lidar() : runner::OdometryConfig::Radar();
+    double best = 1e9;
+    runner::OdometryRun kept;
+    for (int repeat = 0; repeat < 3; ++repeat) {  // best of 3: the machine is shared
+      auto run = runner::RunOdometry(cached, config, 0, n);
+      if (!run.ok()) {
+        fmt::print(stderr, "odometry_bench: {}\n", run.error().message);
+        return 1;
+      }
+      const double total = run->seconds_preprocess + run->seconds_icp + run->seconds_map;
+      if (total < best) {
+        best = total;
+        kept = std::move(*run);
+      }
+    }
+    size_t features = 0;
+    for (const auto& f : kept.frames) features += f.num_features;
+    const double per = 1e3 / static_cast<double>(n);
+    fmt::print("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", lidar ? "lidar" : "radar",
+               n, features / n, kept.seconds_preprocess * per, kept.seconds_icp * per,
+               kept.seconds_map * per, static_cast<double>(n) / best);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const char* env = std::getenv("WHITEOUT_DATA");
+  return Run(argc > 1 ? argv[1] : env ? env : "../shared/data");
+}
