@@ -42,6 +42,7 @@ cc_test(
     srcs = ["radar_simulator_test.cc"],
     deps = [
         ":radar",
+        "//sensors/radar",
         "//third_party:doctest_main",
     ],
 )

@@ -27,7 +27,7 @@ struct RadarConfig {
   // Signal chain. Powers are relative to the receiver noise floor.
   double snr_at_10m_db = 46.0;      // reflectivity-1 surface filling the beam at 10 m, normal
   double range_exponent = 2.0;      // net fall-off after the receiver's range gain
-  double incidence_exponent = 1.0;  // cos(incidence)^k
+  double incidence_exponent = 2.0;  // Lambert backscatter: cos(incidence)^2
   double range_sigma_m = 0.08;      // main lobe of the range response (range spread)
   double range_sidelobe_db = -24.0; // range (FFT window) sidelobes, exponential skirt
   double range_sidelobe_extent_m = 1.2;
@@ -37,14 +37,18 @@ struct RadarConfig {
   double ghost_min_snr_db = 25.0;   // only returns this strong make a visible ghost
   double feedthrough_db = 28.0;     // transmitter leakage at zero range
   double feedthrough_extent_m = 0.6;
-  int noise_looks = 2;              // the receiver averages looks: Gamma(looks) noise
-  double ambient_noise_db = 1.5;    // smooth (value-noise) variation of the noise floor
-  double azimuth_gain_jitter_db = 0.4;
+  // Receiver noise: a fast part (Gamma(looks) per bin; few looks would make CFAR
+  // false alarms everywhere) on a floor that drifts slowly over azimuth and range (CFAR
+  // adapts to it). The real RADIATE scans need both: wide value spread, and per-azimuth
+  // medians that wander by +-3 dB.
+  int noise_looks = 6;
+  double ambient_noise_db = 4.5;    // std of the smooth (value-noise) floor variation
+  double azimuth_gain_jitter_db = 1.0;
 
   // 8-bit output: counts = noise_counts + 10 log10(P / noise) / db_per_count, clamped
   // to [0, 255] (saturation). noise_counts, db_per_count, noise_looks, the SNR and the
   // sidelobe levels were fitted to the real RADIATE Navtech scans (radar_realism_test).
-  double noise_counts = 23.5;
+  double noise_counts = 21.5;
   double db_per_count = 0.33;
 
   // Doppler distortion: range += beta * (radial velocity of the sensor toward the target).

@@ -1,5 +1,7 @@
 #include "sim/radar/radar_simulator.h"
 
+#include "sensors/radar/radar_detect.h"
+
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -107,11 +109,26 @@ TEST_CASE("receiver noise floor and saturation") {
   auto sim = RadarSimulator::Create(c);
   FakeScene empty;
   const auto s = sim->Simulate(empty, Moving(0), 1000000, 3);
-  // E[10 log10(Gamma(2, 1/2))] = 10 (psi(2) - ln 2) / ln 10 = -1.17 dB.
+  // E[10 log10(Gamma(k, 1/k))] = 10 (psi(k) - ln k) / ln 10. The smooth floor variation
+  // is zero-mean in dB at its grid points but is interpolated in linear power (and clipped
+  // at 0 counts), which lifts the mean by up to ~1 dB.
+  double psi = -0.5772156649;
+  for (int i = 1; i < c.noise_looks; ++i) psi += 1.0 / i;
+  const double expect_db = 10.0 * (psi - std::log(double(c.noise_looks))) / std::log(10.0);
   double mean = 0;
   for (int a = 0; a < 400; ++a) mean += RowMean(s, a, 200, 1200);
   mean /= 400;
-  CHECK(mean == doctest::Approx(c.noise_counts - 1.17 / c.db_per_count).epsilon(0.04));
+  CHECK(mean - (c.noise_counts + expect_db / c.db_per_count) > -0.5);
+  CHECK(mean - (c.noise_counts + expect_db / c.db_per_count) < 1.2 / c.db_per_count);
+  // Without the slow floor variation the fast noise alone matches tightly.
+  RadarConfig flat = c;
+  flat.ambient_noise_db = 0;
+  flat.azimuth_gain_jitter_db = 0;
+  const auto f = RadarSimulator::Create(flat)->Simulate(empty, Moving(0), 1000000, 3);
+  double mean_flat = 0;
+  for (int a = 0; a < 400; ++a) mean_flat += RowMean(f, a, 200, 1200);
+  mean_flat /= 400;
+  CHECK(std::abs(mean_flat - (c.noise_counts + expect_db / c.db_per_count)) < 0.3);
   // Transmitter feed-through makes the first bins bright, as on the real sensor.
   CHECK(RowMean(s, 10, 0, 6) > mean + 30);
   // A very strong wall saturates at 255.
@@ -119,6 +136,23 @@ TEST_CASE("receiver noise floor and saturation") {
   strong.planes.push_back({{4, 0, 0}, {-1, 0, 0}, 1e6f, 0.0f});
   const auto t = sim->Simulate(strong, Moving(0), 1000000, 3);
   CHECK(t.Row(0)[PeakBin(t, 0, 30, 1200)] == 255);
+}
+
+TEST_CASE("the paper's BFAR detector finds few false alarms in pure receiver noise") {
+  // Odometry on simulated drives broke (drift ~70-100 %) when i.i.d. two-look noise made
+  // ~250 false alarms a scan; the slowly drifting floor keeps the value spread without
+  // them. Here: an empty scene, full Boreas sweep, the paper's detector settings.
+  RadarConfig c;
+  auto sim = RadarSimulator::Create(c);
+  size_t total = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    const auto s = sim->Simulate(FakeScene{}, Moving(0), 1000000, seed);
+    auto targets = radar::DetectRadarTargets(s);
+    REQUIRE(targets.ok());
+    total += targets->size();
+  }
+  MESSAGE("BFAR false alarms per empty scan: ", total / 3.0);
+  CHECK(total / 3.0 < 60);
 }
 
 TEST_CASE("returns land at their range, in their azimuths, and past a semi-transparent surface") {
