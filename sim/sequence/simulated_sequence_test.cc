@@ -176,7 +176,7 @@ TEST_CASE("radar targets found by the real detector sit on the World's surfaces"
   const double f = TargetsOnSurfaces(**seq, true, &n);
   MESSAGE((f * 100), " % of ", n, " strong BFAR targets within 0.5 m of a surface in their beam");
   REQUIRE(n > 20);
-  // Measured 92 % (198 of 216); with the azimuth mirrored (a sign error in the angle
+  // Measured 96 % (161 of 168); with the azimuth mirrored (a sign error in the angle
   // convention) it falls to 32 %. The rest: double-bounce ghosts and range sidelobes.
   CHECK(f > 0.8);
 
