@@ -11,9 +11,10 @@ namespace {
 
 using testing::SharedDataPath;
 
-std::unique_ptr<sim::SimulatedSequence> ShortWindow(bool lidar, bool radar) {
+std::unique_ptr<sim::SimulatedSequence> ShortWindow(bool lidar, bool radar, double start_m = 600.0,
+                                                    double length_m = 140.0) {
   auto route = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
-                                    SharedDataPath("boreas-calib"), 600.0, 140.0);
+                                    SharedDataPath("boreas-calib"), start_m, length_m);
   REQUIRE_MESSAGE(route.ok(), route.error().message);
   sim::SimulationOptions options;
   options.with_lidar = lidar;
@@ -47,8 +48,29 @@ TEST_CASE("radar odometry on a simulated window of the real drive drifts little"
              e.num_segments);
   CHECK(score->num_failed == 0);
   CHECK(e.num_segments > 0);
-  CHECK(e.t_err_percent < 4.0);
-  CHECK(e.r_err_deg_per_100m() < 2.0);
+  // Measured 0.73 % / 0.40; the estimator before the bootstrap and convergence fixes
+  // gave 6.3 % / 5.1 here.
+  CHECK(e.t_err_percent < 1.5);
+  CHECK(e.r_err_deg_per_100m() < 1.0);
+}
+
+TEST_CASE("radar odometry follows the real drive through a 34 s stop and the restart") {
+  // 1290-1410 m: the vehicle brakes from 11 m/s, stands 34 s at a light and accelerates
+  // to 19 m/s. A prior too stiff to follow the restart, or a map filled with standstill
+  // copies, leaves the odometry behind (27-34 % here).
+  const auto seq = ShortWindow(false, true, 1290.0, 120.0);
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Radar());
+  REQUIRE_MESSAGE(score.ok(), score.error().message);
+  const auto& e = score->metric.error;
+  fmt::print("radar through a stop: {} frames, {} failed, {:.3f} % {:.4f} deg/100m over {} "
+             "segments\n",
+             score->num_frames, score->num_failed, e.t_err_percent, e.r_err_deg_per_100m(),
+             e.num_segments);
+  CHECK(score->num_failed == 0);
+  CHECK(score->num_frames > 150);  // the stop is in the window
+  CHECK(e.num_segments > 0);
+  CHECK(e.t_err_percent < 6.0);  // measured 3.1 %
+  CHECK(e.r_err_deg_per_100m() < 2.5);  // measured 1.4
 }
 
 }  // namespace

@@ -84,6 +84,8 @@ void BindFields(V& v, OdometryMapConfig& c) {
   v("min_point_spacing_m", c.min_point_spacing_m);
   v("max_points_per_voxel", c.max_points_per_voxel);
   v("max_distance_m", c.max_distance_m);
+  v("min_insert_distance_m", c.min_insert_distance_m);
+  v("min_insert_rotation_deg", c.min_insert_rotation_deg);
 }
 
 // Switches of the odometry run itself.

@@ -18,6 +18,12 @@ struct OdometryMapConfig {
   double min_point_spacing_m = 0.3;
   int max_points_per_voxel = 20;
   double max_distance_m = 100.0;  // voxels farther than this from the robot are dropped
+  // A scan joins the map only once the robot has moved this far (or turned this much)
+  // since the last scan that did, as a teach-and-repeat keyframe would; 0 adds every scan.
+  // While standing still, every scan would otherwise add its fresh noise detections until
+  // the voxels near the robot are full of them.
+  double min_insert_distance_m = 0.0;
+  double min_insert_rotation_deg = 0.0;
 };
 
 struct OdometryConfig {

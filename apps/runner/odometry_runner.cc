@@ -14,6 +14,15 @@ namespace {
 using estimation::TrajectoryState;
 using geometry::SE3;
 
+// Bootstrap fixed point: at most this many registrations, stopping once the translational
+// velocity changes by less than kBootstrapSettled_mps (it settles in 3-4 on the simulator).
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr int kBootstrapMaxPasses = 10;
+constexpr double kBootstrapSettled_mps = 0.01;
+// Velocity dimensions whose Qc is below this fraction of the largest are ones the prior all
+// but freezes (radar: lateral, vertical, roll, pitch at 1e-4 vs 10 forward, 0.01 yaw).
+constexpr double kFrozenQcRatio = 5e-4;
+
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
 }
@@ -114,6 +123,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
   FeatureSource features(seq, config);
 
   TrajectoryState previous;
+  TrajectoryState last_inserted;  // the state of the last scan added to the map
   cloud::PointCloud first_scan;
   for (size_t i = first; i < end; ++i) {
     auto t0 = std::chrono::steady_clock::now();
@@ -149,19 +159,34 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
     estimation::CtIcpProblem problem{&*scan, run.T_rs, previous, guess, &map};
     if (i == first + 1) {
       // Bootstrapping: the first state's velocity is unknown, and the motion prior would
-      // hold the second state to the guess of zero. Register the second scan rigidly
-      // (every point at the stamp, prior switched off), take the velocity that moves the
-      // first state onto it, rebuild the map from the first scan undistorted with that
-      // velocity, and repeat once; then CT-ICP proper runs with the prior.
-      cloud::PointCloud rigid = *scan;
-      for (auto& p : rigid.points) p.dt_s = 0.0;
-      for (int pass = 0; pass < 2; ++pass) {
+      // hold the second state to the guess of zero. Fixed point on a constant velocity v:
+      // undistort both scans with v, register the second rigidly against the first (prior
+      // switched off), take v from the pose found, and repeat until v settles; then CT-ICP
+      // proper runs with the prior from there.
+      // The second scan must be undistorted too: registered raw, its sweep (v * 0.25 s
+      // across the scan at the radar's 4 Hz) pulls the pose short (600 m into the simulated
+      // 2021-08-05 drive: 6.4 m/s raw, 9.7-9.9 undistorted, true 10.5).
+      TrajectoryState second = guess;
+      for (int pass = 0; pass < kBootstrapMaxPasses; ++pass) {
+        cloud::PointCloud rigid =
+            pass == 0 ? *scan
+                      : estimation::UndistortToRobotFrame(
+                            *scan, run.T_rs, estimation::WnoaInterpolator(previous, second), beta);
+        for (auto& p : rigid.points) p.dt_s = 0.0;
         estimation::CtIcpProblem rigid_problem = problem;
         rigid_problem.scan = &rigid;
+        if (pass > 0) rigid_problem.T_rs = SE3();  // already in the robot frame
+        rigid_problem.initial = second;
         auto solved = bootstrap_icp.Run(rigid_problem);
         if (!solved.ok()) break;
-        TrajectoryState second = solved->state;
+        const Eigen::Matrix<double, 6, 1> w_old = second.w;
+        second = solved->state;
         second.w = (second.T_rk * previous.T_rk.Inverse()).Log() / dt;
+        // Velocities the prior all but freezes (radar: lateral, Qc 1e-4) would
+        // keep whatever the bootstrap gives them for the whole run: they start at zero.
+        for (int d = 0; d < 6; ++d)
+          if (config.ct_icp.qc_diag[d] < kFrozenQcRatio * config.ct_icp.qc_diag.maxCoeff())
+            second.w[d] = 0.0;
         previous.w = second.w;
         map.Clear();
         AddToMap(estimation::UndistortToReference(
@@ -170,6 +195,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
                  &map);
         problem.previous = previous;
         problem.initial = second;
+        if (pass > 0 && (second.w - w_old).head<3>().norm() < kBootstrapSettled_mps) break;
       }
     }
     auto result = icp.Run(problem);
@@ -190,9 +216,14 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
     run.frames.push_back(frame);
 
     t0 = std::chrono::steady_clock::now();
-    AddToMap(estimation::UndistortToReference(
-                 *scan, run.T_rs, estimation::WnoaInterpolator(previous, current), beta),
-             &map);
+    const SE3 T_last_current = last_inserted.T_rk * current.T_rk.Inverse();
+    if (T_last_current.Translation().norm() >= config.map.min_insert_distance_m ||
+        T_last_current.Rotation().Log().norm() * kRadToDeg >= config.map.min_insert_rotation_deg) {
+      AddToMap(estimation::UndistortToReference(
+                   *scan, run.T_rs, estimation::WnoaInterpolator(previous, current), beta),
+               &map);
+      last_inserted = current;
+    }
     map.RemoveFarPoints(current.T_rk.Inverse().Translation(), config.map.max_distance_m);
     run.seconds_map += Seconds(t0);
     previous = current;

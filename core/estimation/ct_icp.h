@@ -44,13 +44,22 @@ struct CtIcpConfig {
   static CtIcpConfig Radar() {
     CtIcpConfig c;
     c.residual = IcpResidual::kPointToPoint;
-    c.qc_diag << 1.0, 1e-4, 1e-4, 1e-4, 1e-4, 0.01;
+    // Forward Qc 10 instead of the paper's 1.0: with 1.0 the prior (0.5 m/s per 0.25 s scan
+    // at 1 sigma) could not follow accelerating away from a stop where the scene constrains
+    // the forward direction weakly (walls along the road), and the odometry fell behind for
+    // good: 22 % vs 2.9 % on a 1 km simulated window of the real drive with two stops.
+    c.qc_diag << 10.0, 1e-4, 1e-4, 1e-4, 1e-4, 0.01;
     c.initial_gates = {5.0, 5.0};
     c.gates = {5.0, 5.0};
     c.first_num_steps = 0;
     c.loss = RobustLoss::Cauchy(0.5);
     c.planar_motion = true;
     c.doppler = true;
+    // Point-to-point steps under Cauchy IRLS shrink long before the optimum (sliding along
+    // walls re-associates slowly): the lidar rule (0.01 m / 0.1 deg mean over 5 steps) left
+    // the radar yaw rate lagging in turns, 1.2 % / 1.7 deg/100m vs 0.87 % / 0.40 with this
+    // on a 140 m simulated window of the real drive, for about 2x the iterations.
+    c.convergence = {0.001, 0.01, 5};
     return c;
   }
 };
