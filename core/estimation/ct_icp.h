@@ -57,8 +57,8 @@ struct CtIcpConfig {
     c.doppler = true;
     // Point-to-point steps under Cauchy IRLS shrink long before the optimum (sliding along
     // walls re-associates slowly): the lidar rule (0.01 m / 0.1 deg mean over 5 steps) left
-    // the radar yaw rate lagging in turns, 1.2 % / 1.7 deg/100m vs 0.87 % / 0.40 with this
-    // on a 140 m simulated window of the real drive, for about 2x the iterations.
+    // the radar yaw rate lagging in turns. On a 1 km simulated window of the real drive:
+    // 12.6 % / 4.3 deg/100m with it, 2.9 % / 1.5 with this, for about 2x the iterations.
     c.convergence = {0.001, 0.01, 5};
     return c;
   }
