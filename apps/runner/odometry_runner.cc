@@ -1,6 +1,8 @@
 #include "apps/runner/odometry_runner.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "core/cloud/voxel_hash_map.h"
 #include "core/estimation/ct_icp.h"
@@ -115,10 +117,21 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
   const double beta = config.ct_icp.doppler ? config.ct_icp.doppler_beta : 0.0;
   cloud::VoxelHashMap map({config.map.voxel_size_m, config.map.max_points_per_voxel,
                            config.map.min_point_spacing_m});
+  // The bootstrap searches as far as CT-ICP's initial gate (lidar 3 m, radar 5 m): the
+  // first displacement is unknown and can exceed the running map's one-voxel reach (a
+  // 10 Hz lidar at 13 m/s moves 1.3 m between sweeps).
+  const double boot_voxel_m =
+      std::max(config.map.voxel_size_m, config.ct_icp.initial_gates.max_pairing_dist_m);
+  cloud::VoxelHashMap boot_map(
+      {boot_voxel_m,
+       static_cast<int>(std::ceil(config.map.max_points_per_voxel *
+                                  std::pow(boot_voxel_m / config.map.voxel_size_m, 2))),
+       config.map.min_point_spacing_m});
   estimation::CtIcp icp(config.ct_icp);
   estimation::CtIcpConfig weak_prior = config.ct_icp;
   weak_prior.qc_diag *= 1e6;
   weak_prior.doppler = false;  // its velocity is meaningless while every point sits at the stamp
+  weak_prior.first_num_steps = std::max(weak_prior.first_num_steps, 10);  // wide gates longer
   estimation::CtIcp bootstrap_icp(weak_prior);
   FeatureSource features(seq, config);
 
@@ -144,6 +157,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
       previous.t_s = t_s;
       first_scan = std::move(*scan);
       AddToMap(RigidlyTransformed(first_scan, run.T_rs), &map);
+      AddToMap(RigidlyTransformed(first_scan, run.T_rs), &boot_map);
       frame.T_r0 = SE3();
       run.frames.push_back(frame);
       if (progress) progress({i - first + 1, end - first});
@@ -175,6 +189,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
         for (auto& p : rigid.points) p.dt_s = 0.0;
         estimation::CtIcpProblem rigid_problem = problem;
         rigid_problem.scan = &rigid;
+        rigid_problem.map = &boot_map;
         if (pass > 0) rigid_problem.T_rs = SE3();  // already in the robot frame
         rigid_problem.initial = second;
         auto solved = bootstrap_icp.Run(rigid_problem);
@@ -188,11 +203,12 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
           if (config.ct_icp.qc_diag[d] < kFrozenQcRatio * config.ct_icp.qc_diag.maxCoeff())
             second.w[d] = 0.0;
         previous.w = second.w;
+        const cloud::PointCloud first_undistorted = estimation::UndistortToReference(
+            first_scan, run.T_rs, estimation::WnoaInterpolator(previous, second), beta);
         map.Clear();
-        AddToMap(estimation::UndistortToReference(
-                     first_scan, run.T_rs, estimation::WnoaInterpolator(previous, second),
-                     beta),
-                 &map);
+        AddToMap(first_undistorted, &map);
+        boot_map.Clear();
+        AddToMap(first_undistorted, &boot_map);
         problem.previous = previous;
         problem.initial = second;
         if (pass > 0 && (second.w - w_old).head<3>().norm() < kBootstrapSettled_mps) break;

@@ -22,7 +22,10 @@ struct LidarPreprocessConfig {
   // cm of noise and keeps every two-beam patch. 0 gives the paper's filter alone.
   double min_spread_ratio = 0.02;
   double min_score = 0.95;     // keep points with s = 1 - lmin / lmax >= this
-  int max_points = 10000;      // keep at most this many, best scores first (paper text: 20,000)
+  // Keep at most this many, best scores first. The paper text says 20,000 (its config file
+  // 10,000 in a first stage); 10,000 best-scored points on a simulated street at 13 m/s were
+  // nearly all road and facades parallel to it, leaving forward motion unobservable.
+  int max_points = 20000;
 };
 
 }  // namespace whiteout::lidar

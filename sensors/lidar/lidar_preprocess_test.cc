@@ -234,7 +234,7 @@ TEST_CASE("a realistic street sweep: ground and wall normals are right, scan lin
   REQUIRE(scan.points.size() > 200000);
   auto cloud = PreprocessLidar(scan);
   REQUIRE(cloud.ok());
-  CHECK(cloud->size() == 10000);
+  CHECK(cloud->size() == static_cast<size_t>(LidarPreprocessConfig{}.max_points));
   for (const auto& p : cloud->points) {
     CHECK(p.score >= 0.95f);
     CHECK(std::abs(p.dt_s) <= 0.05 + 1e-6);
@@ -246,9 +246,11 @@ TEST_CASE("a realistic street sweep: ground and wall normals are right, scan lin
   CHECK(q.wall_good > 0.99 * q.wall);
 
   // The paper's score filter alone keeps the scan lines (score ~1), and top-N by score
-  // prefers them: about a fifth of the normals are then wrong (measured 22%).
+  // prefers them: about a fifth of the normals are then wrong (measured 22% with the
+  // first-stage 10,000 points of the paper's configuration).
   LidarPreprocessConfig paper_only;
   paper_only.min_spread_ratio = 0.0;
+  paper_only.max_points = 10000;
   auto lines = PreprocessLidar(scan, paper_only);
   REQUIRE(lines.ok());
   const NormalQuality ql = Measure(*lines);
