@@ -11,10 +11,11 @@ namespace {
 
 using testing::SharedDataPath;
 
-std::unique_ptr<sim::SimulatedSequence> ShortWindow(bool lidar, bool radar, double start_m = 600.0,
-                                                    double length_m = 140.0) {
-  auto route = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
-                                    SharedDataPath("boreas-calib"), start_m, length_m);
+std::unique_ptr<sim::SimulatedSequence> ShortWindow(
+    bool lidar, bool radar, double start_m = 600.0, double length_m = 140.0,
+    const char* drive = "boreas-gt/boreas-2021-08-05-13-34") {
+  auto route = sim::LoadBoreasRoute(SharedDataPath(drive), SharedDataPath("boreas-calib"),
+                                    start_m, length_m);
   REQUIRE_MESSAGE(route.ok(), route.error().message);
   sim::SimulationOptions options;
   options.with_lidar = lidar;
@@ -36,6 +37,22 @@ TEST_CASE("lidar odometry on a simulated window of the real drive drifts little"
   CHECK(e.num_segments > 0);
   CHECK(e.t_err_percent < 1.0);
   CHECK(e.r_err_deg_per_100m() < 0.5);
+}
+
+TEST_CASE("lidar odometry starting at 13 m/s on the second drive") {
+  // The first sweeps move 1.3 m apart, beyond the running map's 1 m reach, and the street
+  // is lined with facades parallel to it: with 10,000 best-scored features (nearly all road
+  // and facade) this window drifted 158 %; with the paper's 20,000 it measures 0.02 %.
+  const auto seq = ShortWindow(true, false, 1000.0, 150.0, "boreas-gt/boreas-2021-09-02-11-42");
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Lidar());
+  REQUIRE_MESSAGE(score.ok(), score.error().message);
+  const auto& e = score->metric.error;
+  fmt::print("lidar 09-02: {} frames, {:.3f} % {:.4f} deg/100m over {} segments\n",
+             score->num_frames, e.t_err_percent, e.r_err_deg_per_100m(), e.num_segments);
+  CHECK(score->num_failed == 0);
+  CHECK(e.num_segments > 0);
+  CHECK(e.t_err_percent < 0.5);
+  CHECK(e.r_err_deg_per_100m() < 0.3);
 }
 
 TEST_CASE("radar odometry on a simulated window of the real drive drifts little") {
