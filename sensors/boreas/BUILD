@@ -31,7 +31,8 @@ cc_test(
     name = "lidar_bin_test",
     size = "small",
     srcs = ["lidar_bin_test.cc"],
-    deps = [":lidar_bin", "//third_party:doctest_main"],
+    deps = [
+        "//tests/support:test_dir",":lidar_bin", "//third_party:doctest_main"],
 )
 
 # radar/<timestamp_us>.png (Oxford / Boreas polar format)
@@ -53,6 +54,7 @@ cc_test(
     size = "small",
     srcs = ["radar_png_test.cc"],
     deps = [
+        "//tests/support:test_dir",
         ":radar_png",
         "//third_party:doctest_main",
         "@opencv",
@@ -79,6 +81,7 @@ cc_test(
     size = "small",
     srcs = ["pose_csv_test.cc"],
     deps = [
+        "//tests/support:test_dir",
         ":pose_csv",
         "//core/geometry",
         "//third_party:doctest_main",
@@ -117,6 +120,7 @@ cc_test(
     size = "small",
     srcs = ["calib_file_test.cc"],
     deps = [
+        "//tests/support:test_dir",
         ":calib_file",
         "//tests/support:shared_data",
         "//third_party:doctest_main",

@@ -7,23 +7,16 @@
 #include <fstream>
 
 #include "tests/support/shared_data.h"
+#include "tests/support/test_dir.h"
 
 namespace whiteout::boreas {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 TEST_CASE("real calibration files read: T_radar_lidar flips z, 0.21 m offset") {
   const auto T_radar_lidar = ReadTransform(testing::SharedDataPath("boreas-calib/T_radar_lidar.txt"));

@@ -1,4 +1,5 @@
 #include "sensors/boreas/lidar_bin.h"
+#include "tests/support/test_dir.h"
 
 #include <doctest/doctest.h>
 
@@ -14,22 +15,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
 void WriteRaw(const fs::path& path, const void* data, size_t size) {
   std::ofstream out(path, std::ios::binary);
   out.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
 }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 LidarScan RandomScan(int64_t stamp_us, int n, uint32_t seed) {
   std::mt19937 rng(seed);

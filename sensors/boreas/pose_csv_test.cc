@@ -8,6 +8,7 @@
 #include <random>
 
 #include "core/geometry/boreas_convention.h"
+#include "tests/support/test_dir.h"
 
 namespace whiteout::boreas {
 namespace {
@@ -18,19 +19,11 @@ constexpr char kHeader[] =
     "GPSTime,easting,northing,altitude,vel_east,vel_north,vel_up,roll,pitch,heading,"
     "angvel_z,angvel_y,angvel_x\n";
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
 void WriteText(const fs::path& path, const std::string& text) { std::ofstream(path) << text; }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 TEST_CASE("pose CSV row: columns, microseconds, angular velocity order, Boreas attitude") {
   const fs::path dir = TempDir("pose_row");

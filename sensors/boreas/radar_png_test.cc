@@ -1,4 +1,5 @@
 #include "sensors/boreas/radar_png.h"
+#include "tests/support/test_dir.h"
 
 #include <doctest/doctest.h>
 
@@ -16,17 +17,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 // A sweep shaped like a real one: M azimuths 625 us apart, stamp at azimuth M/2 - 1.
 RadarScan RandomScan(int64_t first_us, int m, int bins, uint32_t seed) {

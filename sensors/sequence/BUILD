@@ -33,6 +33,7 @@ cc_test(
     size = "small",
     srcs = ["boreas_folder_test.cc"],
     deps = [
+        "//tests/support:test_dir",
         ":boreas_folder",
         "//sensors/boreas:calib_file",
         "//sensors/boreas:lidar_bin",
@@ -64,6 +65,7 @@ cc_test(
     size = "small",
     srcs = ["write_sequence_test.cc"],
     deps = [
+        "//tests/support:test_dir",
         ":boreas_folder",
         ":write_sequence",
         "//sensors/boreas:pose_csv",

@@ -11,23 +11,16 @@
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/boreas/radar_png.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/test_dir.h"
 
 namespace whiteout::sensors {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 TEST_CASE("real ground-truth-only folders open with calibration and ground truth") {
   struct Case {
@@ -103,7 +96,7 @@ Folder MakeFolder(const char* name) {
   for (int64_t t : {int64_t{1628184886551598}, int64_t{1628184886801549}}) {
     radar_poses.push_back(boreas::PoseRecordFromTransform(t, geometry::SE3(), {3, 0, 0}, {}));
   }
-  REQUIRE(boreas::WritePoseCsv(lidar_poses, f.dir / "applanix/lidar_poses.csv").ok());
+  { auto st = boreas::WritePoseCsv(lidar_poses, f.dir / "applanix/lidar_poses.csv"); REQUIRE_MESSAGE(st.ok(), (st.ok() ? "" : st.error().message)); }
   REQUIRE(boreas::WritePoseCsv(radar_poses, f.dir / "applanix/radar_poses.csv").ok());
   return f;
 }

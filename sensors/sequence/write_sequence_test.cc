@@ -10,23 +10,16 @@
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/sequence/boreas_folder.h"
 #include "tests/support/shared_data.h"
+#include "tests/support/test_dir.h"
 
 namespace whiteout::sensors {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
-bool Contains(const std::string& s, const std::string& part) {
-  return s.find(part) != std::string::npos;
-}
+using testing::Contains;
 
 // A sequence held in memory, as the simulator would serve one.
 class MemorySequence : public Sequence {

@@ -10,3 +10,11 @@ cc_library(
     hdrs = ["shared_data.h"],
     data = ["@shared_data//:all"],
 )
+
+# A fresh folder in $TEST_TMPDIR for tests that write files.
+cc_library(
+    name = "test_dir",
+    testonly = True,
+    srcs = ["test_dir.cc"],
+    hdrs = ["test_dir.h"],
+)

@@ -17,5 +17,6 @@ cc_test(
     name = "file_io_test",
     size = "small",
     srcs = ["file_io_test.cc"],
-    deps = [":file_io", "//third_party:doctest_main"],
+    deps = [
+        "//tests/support:test_dir",":file_io", "//third_party:doctest_main"],
 )

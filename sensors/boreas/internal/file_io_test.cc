@@ -1,4 +1,5 @@
 #include "sensors/boreas/internal/file_io.h"
+#include "tests/support/test_dir.h"
 
 #include <doctest/doctest.h>
 
@@ -11,13 +12,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-fs::path TempDir(const char* name) {
-  const char* tmp = std::getenv("TEST_TMPDIR");
-  fs::path dir = fs::path(tmp ? tmp : "/tmp") / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir(const char* name) { return testing::FreshTestDir(name); }
 
 TEST_CASE("whole-file read returns every byte") {
   const fs::path dir = TempDir("file_io_read");
