@@ -125,7 +125,7 @@ int RunAblateCommand(int argc, char** argv) {
 
   std::string table =
       "| condition | sensor | frames | not registered | drift % | deg/100 m | segments | ms a "
-      "frame |\n|---|---|---|---|---|---|---|---|\n";
+      "frame (rendering included) |\n|---|---|---|---|---|---|---|---|\n";
   // Conditions that share weather share one simulated drive (and its radar scans).
   for (size_t i = 0; i < conditions.size();) {
     const sim::Weather weather = conditions[i].weather;

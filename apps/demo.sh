@@ -1,5 +1,33 @@
 #!/usr/bin/env bash
-# ./whiteout demo: simulate a drive along the real route, teach, repeat, evaluate.
-echo "whiteout demo: not built yet; it needs the simulator, CT-ICP odometry and the" >&2
-echo "teach/repeat pipeline. \`./whiteout help\` lists what is built." >&2
-exit 2
+# ./whiteout demo: simulate a window of the real 2021-08-05 Glen Shields drive as a
+# Boreas folder on disk, run lidar and radar CT-ICP odometry on it exactly as on real
+# data, and score both with the Boreas devkit's odometry metric.
+# Environment: WHITEOUT_DEMO_OUT (default out/demo), DEMO_START_M, DEMO_LENGTH_M.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+W="$ROOT/whiteout"
+DATA="$ROOT/../shared/data"
+OUT="${WHITEOUT_DEMO_OUT:-$ROOT/out/demo}"
+START_M="${DEMO_START_M:-1000}"
+LENGTH_M="${DEMO_LENGTH_M:-300}"
+DRIVE="$DATA/boreas-gt/boreas-2021-08-05-13-34"
+
+[[ -d "$DRIVE" ]] || { echo "whiteout demo: $DRIVE is missing (the shared real data)" >&2; exit 1; }
+rm -rf "$OUT"
+mkdir -p "$OUT/pred/lidar" "$OUT/pred/radar"
+
+echo "== 1/4 simulate ${LENGTH_M} m of the real drive from ${START_M} m (clear, summer)"
+"$W" sim --route "$DRIVE" --start-m "$START_M" --length-m "$LENGTH_M" --weather clear \
+  --season summer --seed 1 --out "$OUT/sim"
+SEQ="$(ls "$OUT/sim")"
+
+echo "== 2/4 lidar odometry (CT-ICP, point-to-plane)"
+"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor lidar --out "$OUT/pred/lidar/$SEQ.txt"
+
+echo "== 3/4 radar odometry (CT-ICP, point-to-point, Doppler-compensated)"
+"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor radar --out "$OUT/pred/radar/$SEQ.txt"
+
+echo "== 4/4 Boreas odometry metric"
+"$W" eval odometry --pred "$OUT/pred/lidar" --gt "$OUT/sim" --dim 3 --out "$OUT/lidar_odometry.md"
+"$W" eval odometry --pred "$OUT/pred/radar" --gt "$OUT/sim" --dim 2 --out "$OUT/radar_odometry.md"
+echo "results: $OUT/lidar_odometry.md, $OUT/radar_odometry.md"
