@@ -25,3 +25,9 @@ cc_test(
     srcs = ["atomic_file_test.cc"],
     deps = [":atomic_file", "//third_party:doctest_main"],
 )
+
+# Wall and CPU timing of repeated runs, for the benchmarks.
+cc_library(
+    name = "run_timer",
+    hdrs = ["run_timer.h"],
+)

@@ -37,6 +37,7 @@ cc_binary(
     tags = ["whiteout_bench"],
     deps = [
         ":lidar",
+        "//core/base:run_timer",
         "//sensors/lidar/internal:synthetic_sweep",
     ],
 )

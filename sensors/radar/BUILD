@@ -40,5 +40,8 @@ cc_binary(
     name = "detect_bench",
     srcs = ["detect_bench.cc"],
     tags = ["whiteout_bench"],
-    deps = [":radar"],
+    deps = [
+        ":radar",
+        "//core/base:run_timer",
+    ],
 )

@@ -1,16 +1,15 @@
 // BFAR (GO statistic) + peak detection + polar-to-Cartesian on a full 400 x 3360 Navtech
 // scan: a log-compressed noise floor falling off with range, a few hundred point targets
 // and some extended returns (walls, a few bins deep over many azimuths).
-#include <time.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
 
+#include "core/base/run_timer.h"
 #include "sensors/radar/radar_detect.h"
 
 namespace {
@@ -54,39 +53,25 @@ RadarScan SyntheticScan(std::mt19937& rng) {
 
 }  // namespace
 
-// CPU time of all threads: less sensitive than wall time to other work on the machine.
-static double CpuMs() {
-  timespec ts;
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
-
 int main() {
   std::mt19937 rng(2022);
   const RadarScan scan = SyntheticScan(rng);
   whiteout::radar::RadarDetector detector;
   size_t targets = 0;
-  std::vector<double> ms, cpu;
-  for (int run = 0; run < 45; ++run) {
-    const double c0 = CpuMs();
-    const auto t0 = std::chrono::steady_clock::now();
+  bool failed = false;
+  const whiteout::RunTimes t = whiteout::TimeRuns(5, 40, [&] {
     auto cloud = detector.Detect(scan);
-    const auto t1 = std::chrono::steady_clock::now();
-    const double c1 = CpuMs();
     if (!cloud.ok()) {
       std::fprintf(stderr, "detect_bench: %s\n", cloud.error().message.c_str());
-      return 1;
+      failed = true;
+      return false;
     }
     targets = cloud->size();
-    if (run >= 5) {
-      ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
-      cpu.push_back(c1 - c0);
-    }
-  }
-  std::sort(ms.begin(), ms.end());
-  std::sort(cpu.begin(), cpu.end());
+    return true;
+  });
+  if (failed) return 1;
   std::printf("radar BFAR(GO)+peaks+Cartesian, 400 x 3360 scan: median %.2f ms (CPU, all threads: %.2f ms), min %.2f ms over %zu runs, "
               "%zu targets (target <= 5 ms)\n",
-              ms[ms.size() / 2], cpu[cpu.size() / 2], ms.front(), ms.size(), targets);
+              t.median_wall_ms(), t.median_cpu_ms(), t.min_wall_ms(), t.runs(), targets);
   return 0;
 }
