@@ -21,6 +21,7 @@ cc_binary(
     srcs = ["odometry_bench.cc"],
     tags = ["whiteout_bench"],
     deps = [
+        "//core/base:data_root",
         "//apps/runner:odometry_runner",
         "//apps/runner:simulated_odometry",
         "//sim/route",

@@ -4,10 +4,10 @@
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <string>
 
 #include "apps/runner/cached_sequence.h"
+#include "core/base/data_root.h"
 #include "apps/runner/odometry_runner.h"
 #include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
@@ -65,7 +65,4 @@ int Run(const std::string& data_root) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  const char* env = std::getenv("WHITEOUT_DATA");
-  return Run(argc > 1 ? argv[1] : env ? env : "../shared/data");
-}
+int main(int argc, char** argv) { return Run(whiteout::BenchDataRoot(argc, argv).string()); }

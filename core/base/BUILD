@@ -31,3 +31,9 @@ cc_library(
     name = "run_timer",
     hdrs = ["run_timer.h"],
 )
+
+# Where benchmarks find ../shared/data.
+cc_library(
+    name = "data_root",
+    hdrs = ["data_root.h"],
+)

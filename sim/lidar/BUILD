@@ -29,6 +29,7 @@ cc_binary(
     srcs = ["lidar_bench.cc"],
     tags = ["whiteout_bench"],
     deps = [
+        "//core/base:data_root",
         ":lidar",
         "//sensors/boreas:pose_csv",
         "//sim/weather",

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "core/base/data_root.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sim/lidar/lidar_simulator.h"
 #include "sim/weather/weather.h"
@@ -16,20 +17,12 @@ namespace {
 
 using whiteout::geometry::SE3;
 
-std::filesystem::path FindPoses(int argc, char** argv) {
-  if (argc > 1) return argv[1];
-  for (const char* p : {"../shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv",
-                        "/work/shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv"}) {
-    if (std::filesystem::exists(p)) return p;
-  }
-  return {};
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace whiteout;
-  auto poses = boreas::ReadPoseCsv(FindPoses(argc, argv));
+  auto poses = boreas::ReadPoseCsv(BenchDataRoot(argc, argv) /
+                                   "boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv");
   if (!poses.ok()) {
     std::fprintf(stderr, "lidar_bench: %s\n", poses.error().message.c_str());
     return 1;

@@ -39,6 +39,7 @@ cc_binary(
     srcs = ["world_build_bench.cc"],
     tags = ["whiteout_bench"],
     deps = [
+        "//core/base:data_root",
         ":world",
         "//sensors/boreas:pose_csv",
     ],

@@ -5,25 +5,14 @@
 #include <filesystem>
 #include <string>
 
+#include "core/base/data_root.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sim/world/world.h"
 
-namespace {
-
-std::filesystem::path FindPoses(int argc, char** argv) {
-  if (argc > 1) return argv[1];
-  for (const char* p : {"../shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv",
-                        "/work/shared/data/boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv"}) {
-    if (std::filesystem::exists(p)) return p;
-  }
-  return {};
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
   using namespace whiteout;
-  const auto path = FindPoses(argc, argv);
+  const auto path = BenchDataRoot(argc, argv) /
+                    "boreas-gt/boreas-2021-08-05-13-34/applanix/lidar_poses.csv";
   auto poses = boreas::ReadPoseCsv(path);
   if (!poses.ok()) {
     std::fprintf(stderr, "world_build_bench: %s\n", poses.error().message.c_str());
