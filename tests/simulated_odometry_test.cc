@@ -65,16 +65,17 @@ TEST_CASE("radar odometry on a simulated window of the real drive drifts little"
              e.num_segments);
   CHECK(score->num_failed == 0);
   CHECK(e.num_segments > 0);
-  // Measured 0.73 % / 0.40; the estimator before the bootstrap and convergence fixes
+  // Measured 0.51 % / 0.32; the estimator before the bootstrap and convergence fixes
   // gave 6.3 % / 5.1 here.
-  CHECK(e.t_err_percent < 1.5);
-  CHECK(e.r_err_deg_per_100m() < 1.0);
+  CHECK(e.t_err_percent < 1.0);
+  CHECK(e.r_err_deg_per_100m() < 0.7);
 }
 
 TEST_CASE("radar odometry follows the real drive through a 34 s stop and the restart") {
   // 1290-1410 m: the vehicle brakes from 11 m/s, stands 34 s at a light and accelerates
   // to 19 m/s. A prior too stiff to follow the restart, or a map filled with standstill
-  // copies, leaves the odometry behind (27-34 % here).
+  // copies, leaves the odometry behind (27-34 % here); a lateral velocity frozen by the
+  // prior at its value from before the stop makes it creep sideways (3.1 % / 1.4).
   const auto seq = ShortWindow(false, true, 1290.0, 120.0);
   auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Radar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
@@ -86,8 +87,8 @@ TEST_CASE("radar odometry follows the real drive through a 34 s stop and the res
   CHECK(score->num_failed == 0);
   CHECK(score->num_frames > 150);  // the stop is in the window
   CHECK(e.num_segments > 0);
-  CHECK(e.t_err_percent < 6.0);  // measured 3.1 %
-  CHECK(e.r_err_deg_per_100m() < 2.5);  // measured 1.4
+  CHECK(e.t_err_percent < 1.5);  // measured 0.51 %
+  CHECK(e.r_err_deg_per_100m() < 1.0);  // measured 0.36
 }
 
 }  // namespace

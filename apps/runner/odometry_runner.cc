@@ -22,7 +22,7 @@ constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr int kBootstrapMaxPasses = 10;
 constexpr double kBootstrapSettled_mps = 0.01;
 // Velocity dimensions whose Qc is below this fraction of the largest are ones the prior all
-// but freezes (radar: lateral, vertical, roll, pitch at 1e-4 vs 10 forward, 0.01 yaw).
+// but freezes (radar: vertical, roll, pitch at 1e-4 vs 10 forward, 0.03 lateral, 0.01 yaw).
 constexpr double kFrozenQcRatio = 5e-4;
 
 double Seconds(std::chrono::steady_clock::time_point since) {
@@ -197,7 +197,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
         const Eigen::Matrix<double, 6, 1> w_old = second.w;
         second = solved->state;
         second.w = (second.T_rk * previous.T_rk.Inverse()).Log() / dt;
-        // Velocities the prior all but freezes (radar: lateral, Qc 1e-4) would
+        // Velocities the prior all but freezes (radar: vertical, roll, pitch) would
         // keep whatever the bootstrap gives them for the whole run: they start at zero.
         for (int d = 0; d < 6; ++d)
           if (config.ct_icp.qc_diag[d] < kFrozenQcRatio * config.ct_icp.qc_diag.maxCoeff())

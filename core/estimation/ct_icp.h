@@ -48,7 +48,14 @@ struct CtIcpConfig {
     // at 1 sigma) could not follow accelerating away from a stop where the scene constrains
     // the forward direction weakly (walls along the road), and the odometry fell behind for
     // good: 22 % vs 2.9 % on a 1 km simulated window of the real drive with two stops.
-    c.qc_diag << 10.0, 1e-4, 1e-4, 1e-4, 1e-4, 0.01;
+    // Lateral Qc 0.03 instead of 1e-4: the vehicle frame's lateral velocity is not zero while
+    // driving (sideslip, mounting; 0.03-0.08 m/s on the real drives), and 1e-4 (5 mm/s per
+    // scan at 1 sigma) froze the value acquired at speed into the next stop: the odometry
+    // crept sideways 1.5 cm a scan for the whole stop, and keyframes inserted at the crept
+    // poses turned it into heading creep (4.7 deg in an 80 s stop). 1 km simulated windows
+    // of 2021-08-05 / 2021-09-02: 2.31 % / 1.02 deg/100m and 2.54 / 0.65 with 1e-4;
+    // 0.36 / 0.15 and 0.55 / 0.19 with 0.03 (0.01: 0.90 / 0.24; 0.1: 0.46 / 0.11).
+    c.qc_diag << 10.0, 0.03, 1e-4, 1e-4, 1e-4, 0.01;
     c.initial_gates = {5.0, 5.0};
     c.gates = {5.0, 5.0};
     c.first_num_steps = 0;
