@@ -31,7 +31,7 @@ int Run(const std::string& data_root) {
   const runner::CachingSequence cached(**seq, true, true);
   fmt::print("odometry on a simulated 120 m window of boreas-2021-08-05-13-34 (1000 m in)\n");
   fmt::print("| sensor | frames | features a frame | preprocess ms | CT-ICP ms | map ms | "
-             "frames/s |\n|---|---|---|---|---|---|---|\n");
+             "frames/s | CT-ICP iterations a frame |\n|---|---|---|---|---|---|---|---|\n");
   for (const bool lidar : {true, false}) {
     const auto sensor = lidar ? sensors::Sensor::kLidar : sensors::Sensor::kRadar;
     const size_t n = std::min<size_t>(lidar ? 100 : 60, cached.FrameTimes(sensor).size());
@@ -54,11 +54,16 @@ int Run(const std::string& data_root) {
       }
     }
     size_t features = 0;
-    for (const auto& f : kept.frames) features += f.num_features;
+    size_t iterations = 0;
+    for (const auto& f : kept.frames) {
+      features += f.num_features;
+      iterations += static_cast<size_t>(f.iterations);
+    }
     const double per = 1e3 / static_cast<double>(n);
-    fmt::print("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} |\n", lidar ? "lidar" : "radar",
+    fmt::print("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", lidar ? "lidar" : "radar",
                n, features / n, kept.seconds_preprocess * per, kept.seconds_icp * per,
-               kept.seconds_map * per, static_cast<double>(n) / best);
+               kept.seconds_map * per, static_cast<double>(n) / best,
+               static_cast<double>(iterations) / static_cast<double>(n > 1 ? n - 1 : 1));
   }
   return 0;
 }

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace whiteout::cloud {
 namespace {
 
@@ -17,13 +21,14 @@ bool Indexable(const Eigen::Vector3f& p) {
 VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
     : config_(config), inv_voxel_(static_cast<float>(1.0 / config.voxel_size_m)) {
   config_.max_points_per_voxel = std::max(1, config_.max_points_per_voxel);
+  stride_ = (static_cast<size_t>(config_.max_points_per_voxel) + 3) / 4 * 4;
   Rehash(1024);
 }
 
 void VoxelHashMap::Reserve(size_t num_voxels) {
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   points_.reserve(num_voxels * cap);
-  positions_.reserve(num_voxels * cap);
+  soa_.reserve(num_voxels * 3 * stride_);
   counts_.reserve(num_voxels);
   block_keys_.reserve(num_voxels);
   size_t want = 1024;
@@ -33,17 +38,23 @@ void VoxelHashMap::Reserve(size_t num_voxels) {
 
 void VoxelHashMap::Clear() {
   points_.clear();
-  positions_.clear();
+  soa_.clear();
   counts_.clear();
   block_keys_.clear();
   num_points_ = 0;
   for (Slot& s : slots_) s.block = -1;
 }
 
+namespace {
+// floor() without a libm call (no SSE4.1 rounding at -O2); exact for |v| < 2^31.
+inline int32_t FloorToInt(float v) {
+  const int32_t i = static_cast<int32_t>(v);
+  return i - (v < static_cast<float>(i) ? 1 : 0);
+}
+}  // namespace
+
 VoxelHashMap::Key VoxelHashMap::KeyOf(const Eigen::Vector3f& p) const {
-  return {static_cast<int32_t>(std::floor(p.x() * inv_voxel_)),
-          static_cast<int32_t>(std::floor(p.y() * inv_voxel_)),
-          static_cast<int32_t>(std::floor(p.z() * inv_voxel_))};
+  return {FloorToInt(p.x() * inv_voxel_), FloorToInt(p.y() * inv_voxel_), FloorToInt(p.z() * inv_voxel_)};
 }
 
 int32_t VoxelHashMap::FindOrInsert(const Key& k) {
@@ -60,7 +71,7 @@ int32_t VoxelHashMap::FindOrInsert(const Key& k) {
     counts_.push_back(0);
     block_keys_.push_back(k);
     points_.resize(points_.size() + static_cast<size_t>(config_.max_points_per_voxel));
-    positions_.resize(points_.size());
+    soa_.resize(soa_.size() + 3 * stride_, 0.0f);
     return s.block;
   }
 }
@@ -88,7 +99,10 @@ bool VoxelHashMap::Add(const MapPoint& p) {
     for (int i = 0; i < count; ++i)
       if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
   }
-  positions_[static_cast<size_t>(b) * cap + static_cast<size_t>(count)] = p.position;
+  float* soa = &soa_[static_cast<size_t>(b) * 3 * stride_ + static_cast<size_t>(count)];
+  soa[0] = p.position.x();
+  soa[stride_] = p.position.y();
+  soa[2 * stride_] = p.position.z();
   block[count++] = p;
   ++num_points_;
   return true;
@@ -109,8 +123,8 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
       counts_[kept] = counts_[b];
       std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
                   points_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
-      std::copy_n(positions_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
-                  positions_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
+      std::copy_n(soa_.begin() + static_cast<std::ptrdiff_t>(b * 3 * stride_), 3 * stride_,
+                  soa_.begin() + static_cast<std::ptrdiff_t>(kept * 3 * stride_));
     }
     num_points_ += static_cast<size_t>(counts_[kept]);
     ++kept;
@@ -118,7 +132,7 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
   block_keys_.resize(kept);
   counts_.resize(kept);
   points_.resize(kept * cap);
-  positions_.resize(kept * cap);
+  soa_.resize(kept * 3 * stride_);
   Rehash(slots_.size());
 }
 
@@ -137,21 +151,59 @@ VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max
     lo_sq[a] = lo * lo;
     hi_sq[a] = (v - lo) * (v - lo);
   }
+  // Per voxel: the smallest distance and the last point attaining it, kept when it is
+  // <= the best so far (the same answer as a sequential scan updating on <=).
   auto scan_voxel = [&](int32_t dx, int32_t dy, int32_t dz) {
     const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
     if (b < 0) return;
-    const size_t first = static_cast<size_t>(b) * cap;
-    const Eigen::Vector3f* pos = &positions_[first];
     const int32_t n = counts_[static_cast<size_t>(b)];
+    const float* xs = &soa_[static_cast<size_t>(b) * 3 * stride_];
+    const float* ys = xs + stride_;
+    const float* zs = ys + stride_;
+    float block_best = std::numeric_limits<float>::infinity();
     int32_t hit = -1;
+#if defined(__SSE2__)
+    const __m128 qx = _mm_set1_ps(q.x()), qy = _mm_set1_ps(q.y()), qz = _mm_set1_ps(q.z());
+    const __m128i lane = _mm_set_epi32(3, 2, 1, 0);
+    __m128 vbest = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    __m128i vidx = _mm_set1_epi32(-1);
+    for (int32_t i = 0; i < n; i += 4) {  // stride_ is a multiple of 4: whole groups are readable
+      const __m128 ddx = _mm_sub_ps(_mm_loadu_ps(xs + i), qx);
+      const __m128 ddy = _mm_sub_ps(_mm_loadu_ps(ys + i), qy);
+      const __m128 ddz = _mm_sub_ps(_mm_loadu_ps(zs + i), qz);
+      const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ddx, ddx), _mm_mul_ps(ddy, ddy)), _mm_mul_ps(ddz, ddz));
+      const __m128i idx = _mm_add_epi32(lane, _mm_set1_epi32(i));
+      const __m128 valid = _mm_castsi128_ps(_mm_cmplt_epi32(idx, _mm_set1_epi32(n)));
+      // Later points win ties, as sequentially; lanes past n never win.
+      const __m128 take = _mm_and_ps(_mm_cmple_ps(d, vbest), valid);
+      vbest = _mm_or_ps(_mm_and_ps(take, d), _mm_andnot_ps(take, vbest));
+      vidx = _mm_or_si128(_mm_and_si128(_mm_castps_si128(take), idx), _mm_andnot_si128(_mm_castps_si128(take), vidx));
+    }
+    alignas(16) float lb[4];
+    alignas(16) int32_t li[4];
+    _mm_store_ps(lb, vbest);
+    _mm_store_si128(reinterpret_cast<__m128i*>(li), vidx);
+    for (int l = 0; l < 4; ++l) {
+      if (li[l] < 0) continue;
+      if (lb[l] < block_best || (lb[l] == block_best && li[l] > hit)) {
+        block_best = lb[l];
+        hit = li[l];
+      }
+    }
+#else
     for (int32_t i = 0; i < n; ++i) {
-      const float d = (pos[i] - q).squaredNorm();
-      if (d <= best_sq) {
-        best_sq = d;
+      const float ddx = xs[i] - q.x(), ddy = ys[i] - q.y(), ddz = zs[i] - q.z();
+      const float d = ddx * ddx + ddy * ddy + ddz * ddz;
+      if (d <= block_best) {
+        block_best = d;
         hit = i;
       }
     }
-    if (hit >= 0) best.point = &points_[first + static_cast<size_t>(hit)];
+#endif
+    if (hit >= 0 && block_best <= best_sq) {
+      best_sq = block_best;
+      best.point = &points_[static_cast<size_t>(b) * cap + static_cast<size_t>(hit)];
+    }
   };
   // The query's own voxel first; a neighbour is skipped once it cannot hold anything
   // closer than the best so far.

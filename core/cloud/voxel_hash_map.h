@@ -91,7 +91,10 @@ class VoxelHashMap {
   float inv_voxel_;
   std::vector<Slot> slots_;                 // size is a power of two, load <= 1/2
   std::vector<MapPoint> points_;            // block b holds points_[b*cap, b*cap + counts_[b])
-  std::vector<Eigen::Vector3f> positions_;  // the same positions, packed for the NN scan
+  // The same positions, packed per block as x[stride], y[stride], z[stride] (stride =
+  // max_points_per_voxel rounded up to 4) for the vectorized nearest-neighbour scan.
+  std::vector<float> soa_;
+  size_t stride_ = 0;
   std::vector<int32_t> counts_;
   std::vector<Key> block_keys_;
   size_t num_points_ = 0;

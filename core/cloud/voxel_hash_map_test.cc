@@ -39,6 +39,40 @@ TEST_CASE("nearest neighbour agrees with brute force within the voxel size") {
   }
 }
 
+TEST_CASE("nearest neighbour: partial blocks and ties behave as a sequential scan") {
+  // 7 points a voxel: blocks are scanned four at a time, the last group partly filled.
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(0.0f, 3.0f);
+  VoxelHashMap map({1.0, 7, 0.0});
+  std::vector<MapPoint> all;
+  for (int i = 0; i < 400; ++i) {
+    const MapPoint p = At(u(rng), u(rng), u(rng));
+    if (map.Add(p)) all.push_back(p);
+  }
+  REQUIRE(all.size() > 150);
+  for (int i = 0; i < 200; ++i) {
+    const Eigen::Vector3f q(u(rng), u(rng), u(rng));
+    float best = 1e30f;
+    for (const MapPoint& p : all) best = std::min(best, (p.position - q).squaredNorm());
+    const auto nn = map.Nearest(q, 1.0f);
+    REQUIRE(nn.point != nullptr);
+    // Summation order may differ from squaredNorm() by an ulp.
+    CHECK(nn.distance_sq_m2 == doctest::Approx(best).epsilon(1e-6));
+    CHECK((nn.point->position - q).squaredNorm() == doctest::Approx(best).epsilon(1e-6));
+  }
+  // Two points at one position: the one added later is the answer.
+  VoxelHashMap dup({1.0, 7, 0.0});
+  MapPoint a = At(0.5f, 0.5f, 0.5f), b = a;
+  a.score = 0.25f;
+  b.score = 0.75f;
+  REQUIRE(dup.Add(At(0.9f, 0.9f, 0.9f)));
+  REQUIRE(dup.Add(a));
+  REQUIRE(dup.Add(b));
+  const auto nn = dup.Nearest(Eigen::Vector3f(0.5f, 0.5f, 0.4f), 1.0f);
+  REQUIRE(nn.point != nullptr);
+  CHECK(nn.point->score == 0.75f);
+}
+
 TEST_CASE("voxels cap their point count and enforce the minimum spacing") {
   VoxelHashMap map({1.0, 3, 0.2});
   CHECK(map.Add(At(0.1f, 0.1f, 0.1f)));

@@ -1,5 +1,6 @@
 #include "core/estimation/ct_icp.h"
 
+#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -82,8 +83,52 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
     MatrixLx12 D;
     D.template topRows<6>() = c.dT_dx[u];
     if constexpr (L == 12) D.template bottomRows<6>() = c.dw_dx[u];
+    // Point-to-plane without Doppler (lidar), W = s n n^T + f I and B = C [I, -q^]:
+    // B^T n = [m; q x m] with m = C^T n, and B^T B = [I, -q^; q^, |q|^2 I - q q^T], so the
+    // floor term only needs the weighted sums of 1, q and q q^T over the group.
+    double floor_w = 0.0;
+    Eigen::Vector3d floor_q = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d floor_qq = Eigen::Matrix3d::Zero();
+    const bool fast = L == 6 && c.p2plane && !single;
     for (size_t j = c.group_start[u]; j < c.group_start[u + 1]; ++j) {
       Eigen::Vector3d q = c.q_r[j];
+      if constexpr (L == 6) {
+        if (fast) {
+          const Eigen::Vector3d p = C_kr.lazyProduct(q) + T_kr.Translation();
+          const auto nn = c.map.Nearest(p.cast<float>(), max_pair);
+          if (nn.point == nullptr) continue;
+          const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+          const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+          const double ne = nrm.dot(e);
+          if (std::abs(ne) > c.gates.max_planar_dist_m) continue;
+          const double s_n = static_cast<double>(nn.point->score);
+          const double e2 = s_n * ne * ne + c.config.info_floor * e.squaredNorm();
+          const double r = std::sqrt(e2);
+          const double weight = c.config.loss.Weight(r);
+          if (weight <= 0.0) continue;
+          acc->robust_cost += c.config.loss.Rho(r);
+          const Eigen::Vector3d m = C_kr.transpose().lazyProduct(nrm);
+          Vector6d un;
+          un.head<3>() = m;
+          un.tail<3>() = q.cross(m);
+          const Eigen::Vector3d ce = C_kr.transpose().lazyProduct(e);
+          const double a = weight * s_n;
+          const double f = weight * c.config.info_floor;
+          // Lower triangle of K += a un un^T; the floor block is added once per group.
+          for (int col = 0; col < 6; ++col) {
+            const double uc = a * un[col];
+            for (int row = col; row < 6; ++row) K(row, col) += un[row] * uc;
+          }
+          floor_w += f;
+          floor_q += f * q;
+          floor_qq.noalias() += (f * q).lazyProduct(q.transpose());
+          g.template head<3>() += (a * ne) * m + f * ce;
+          g.template tail<3>() += (a * ne) * un.template tail<3>() + f * q.cross(ce);
+          acc->ne.cost += 0.5 * weight * e2;
+          ++matched;
+          continue;
+        }
+      }
       Eigen::Matrix<double, 3, 6> ddq_dw;
       if constexpr (L == 12) {
         const DopplerCorrection dc = ComputeDopplerCorrection(c.q_s[j], c.Ad_sr, c.w[u], c.beta);
@@ -113,7 +158,7 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
       B.template middleCols<3>(3) = -C_kr * geometry::Hat(q);
       if constexpr (L == 12) B.template rightCols<6>() = -(C_kr * c.C_rs) * ddq_dw;
       if (single) {  // a lone point: mapping through D directly is cheaper
-        const Eigen::Matrix<double, 3, 12> J = B * D;
+        const Eigen::Matrix<double, 3, 12> J = B.lazyProduct(D);
         if (c.p2plane) {
           // W = s n n^T + floor I: a rank-1 and a scaled J^T J update.
           const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
@@ -133,16 +178,26 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
         ++acc->matched;
         continue;
       }
-      const Eigen::Matrix<double, L, 3> BtW = weight * (B.transpose() * W);
-      K.noalias() += BtW * B;
-      g.noalias() += BtW * e;
+      const Eigen::Matrix<double, L, 3> BtW = weight * B.transpose().lazyProduct(W);
+      K.noalias() += BtW.lazyProduct(B);
+      g.noalias() += BtW.lazyProduct(e);
       acc->ne.cost += 0.5 * weight * e.dot(W * e);
       ++matched;
     }
     if (matched == 0) continue;
-    const Eigen::Matrix<double, 12, L> DtK = D.transpose() * K;
-    acc->ne.H.noalias() += DtK * D;
-    acc->ne.b.noalias() += D.transpose() * g;
+    if (fast) {
+      // floor block [wI, -v^; v^, tr(M) I - M] (lower triangle), then mirror K.
+      const Eigen::Matrix3d vh = geometry::Hat(floor_q);
+      K.template topLeftCorner<3, 3>().diagonal().array() += floor_w;
+      K.template bottomLeftCorner<3, 3>() += vh;
+      Eigen::Matrix3d rr = -floor_qq;
+      rr.diagonal().array() += floor_qq.trace();
+      K.template bottomRightCorner<3, 3>() += rr;
+      K = K.template selfadjointView<Eigen::Lower>();
+    }
+    const Eigen::Matrix<double, 12, L> DtK = D.transpose().lazyProduct(K);
+    acc->ne.H.noalias() += DtK.lazyProduct(D);
+    acc->ne.b.noalias() += D.transpose().lazyProduct(g);
     acc->ne.num_residuals += matched;
     acc->matched += matched;
   }
@@ -252,7 +307,9 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
   GroupContext ctx{config_, g,     *pb.map, C_rs,         Ad_sr, config_.doppler_beta,
                    p2plane, q_s_,  q_r_,    group_start_, T_kr_, dT_dx_,
                    w_,      dw_dx_};
-  const Accumulator acc = tbb::parallel_reduce(
+  // Deterministic: fixed chunks of 16 time groups summed in a fixed tree, so the result
+  // does not depend on thread scheduling.
+  const Accumulator acc = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
       [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
         if (doppler) {

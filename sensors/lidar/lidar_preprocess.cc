@@ -44,7 +44,9 @@ Status ValidateConfig(const LidarPreprocessConfig& c) {
 }
 
 struct LidarPreprocessor::Scratch {
+  std::vector<uint8_t> flag;             // per scan point: 0 out of range, 1 kept, 2 not finite
   std::vector<int32_t> cropped;          // scan indices of the points within range
+  std::vector<uint64_t> cell_key;        // packed cell coordinates of each cropped point
   std::vector<Eigen::Vector3i> voxel;    // voxel coordinates of each cropped point
   std::vector<int32_t> cell_of;          // cell id of each cropped point
   std::vector<int32_t> cell_start;       // cells' ranges in the sorted arrays, size cells + 1
@@ -53,13 +55,15 @@ struct LidarPreprocessor::Scratch {
   std::vector<int32_t> sorted_index;     // their cropped indices
   std::vector<Eigen::Vector3i> sorted_voxel;  // and voxel coordinates
   // Per cell, an even subsample of at most max_samples_per_cell of its points (all of
-  // them in most cells), as contiguous x, y, z arrays for the vectorized neighbour sums.
+  // them in most cells), as contiguous x, y, z arrays for the vectorized neighbour sums
+  // (with 3 readable floats of slack at the end).
   std::vector<int32_t> thin_start;
   std::vector<float> thin_x, thin_y, thin_z;
   // Per cell, k^3 slots, one per voxel nested in it: the kept point and its plane fit.
   std::vector<int32_t> kept;             // cropped index, or -1 for an empty voxel
   std::vector<internal::PlaneFit> fits;
   std::vector<int32_t> selected;         // slots that pass the filter
+  std::vector<int32_t> slot_at;          // per cropped point: its selected slot, or -1
   VoxelHashIndex cells;
 };
 
@@ -77,41 +81,57 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
   if (n_raw > size_t(INT32_MAX / 2)) return Error{where + "too many points"};
   Scratch& s = *scratch_;
 
-  // 1. Validate and crop.
+  // 1. Validate and crop: per-point flags in parallel, then a sequential compaction that
+  //    reports the first non-finite point.
   const float max_r2 = static_cast<float>(config_.max_range_m * config_.max_range_m);
+  s.flag.resize(n_raw);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, n_raw, 8192), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t i = r.begin(); i != r.end(); ++i) {
+      const auto& p = scan.points[i];
+      const bool finite = std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z) && std::isfinite(p.t);
+      s.flag[i] = !finite ? 2 : (p.x * p.x + p.y * p.y + p.z * p.z <= max_r2 ? 1 : 0);
+    }
+  });
   s.cropped.clear();
   for (size_t i = 0; i < n_raw; ++i) {
-    const auto& p = scan.points[i];
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z) || !std::isfinite(p.t))
-      return Error{where + "point " + std::to_string(i) + " is not finite"};
-    if (p.x * p.x + p.y * p.y + p.z * p.z <= max_r2) s.cropped.push_back(static_cast<int32_t>(i));
+    if (s.flag[i] == 2) return Error{where + "point " + std::to_string(i) + " is not finite"};
+    if (s.flag[i]) s.cropped.push_back(static_cast<int32_t>(i));
   }
   cloud::PointCloud out;
   out.stamp_us = scan.stamp_us;
   const size_t n = s.cropped.size();
   if (n == 0) return out;
 
-  // 2. Voxel coordinates (parallel), then cell ids through the hash (sequential), then a
-  //    stable counting sort of the points by cell.
+  // 2. Voxel coordinates and cell keys (parallel), then cell ids through the hash
+  //    (sequential), then a stable counting sort of the points by cell.
   const float voxel = static_cast<float>(config_.voxel_size_m);
   const float inv_voxel = 1.0f / voxel;
   const int32_t k = CellVoxels(config_);
   const float cell_size = k * voxel;
   s.voxel.resize(n);
+  s.cell_key.resize(n);
   tbb::parallel_for(tbb::blocked_range<size_t>(0, n, 4096), [&](const tbb::blocked_range<size_t>& r) {
     for (size_t i = r.begin(); i != r.end(); ++i) {
       const auto& p = scan.points[s.cropped[i]];
-      s.voxel[i] = Eigen::Vector3i(VoxelCoord(p.x, inv_voxel), VoxelCoord(p.y, inv_voxel), VoxelCoord(p.z, inv_voxel));
+      const Eigen::Vector3i v(VoxelCoord(p.x, inv_voxel), VoxelCoord(p.y, inv_voxel), VoxelCoord(p.z, inv_voxel));
+      s.voxel[i] = v;
+      s.cell_key[i] = PackVoxel(FloorDiv(v.x(), k), FloorDiv(v.y(), k), FloorDiv(v.z(), k));
     }
   });
   s.cells.Reset(n / 8 + 16);
   s.cell_of.resize(n);
   int32_t num_cells = 0;
+  // Consecutive points of a scan mostly share a cell: the last key's id is reused.
+  uint64_t last_key = ~uint64_t{0};
+  int32_t last_id = -1;
   for (size_t i = 0; i < n; ++i) {
-    const Eigen::Vector3i& v = s.voxel[i];
-    const int32_t id = s.cells.FindOrInsert(PackVoxel(FloorDiv(v.x(), k), FloorDiv(v.y(), k), FloorDiv(v.z(), k)), num_cells);
-    if (id == num_cells) ++num_cells;
-    s.cell_of[i] = id;
+    const uint64_t key = s.cell_key[i];
+    if (key != last_key) {
+      last_id = s.cells.FindOrInsert(key, num_cells);
+      if (last_id == num_cells) ++num_cells;
+      last_key = key;
+    }
+    s.cell_of[i] = last_id;
   }
   s.cell_start.assign(size_t(num_cells) + 1, 0);
   for (size_t i = 0; i < n; ++i) ++s.cell_start[s.cell_of[i] + 1];
@@ -136,9 +156,10 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     const int32_t stride = count > cap ? (count + cap - 1) / cap : 1;
     s.thin_start[c + 1] = s.thin_start[c] + (count + stride - 1) / stride;
   }
-  s.thin_x.resize(s.thin_start[num_cells]);
-  s.thin_y.resize(s.thin_start[num_cells]);
-  s.thin_z.resize(s.thin_start[num_cells]);
+  // 3 floats of slack: the neighbour sums read whole groups of four.
+  s.thin_x.assign(size_t(s.thin_start[num_cells]) + 3, 0.0f);
+  s.thin_y.assign(size_t(s.thin_start[num_cells]) + 3, 0.0f);
+  s.thin_z.assign(size_t(s.thin_start[num_cells]) + 3, 0.0f);
   tbb::parallel_for(tbb::blocked_range<int32_t>(0, num_cells, 256), [&](const tbb::blocked_range<int32_t>& r) {
     for (int32_t c = r.begin(); c != r.end(); ++c) {
       // Dense cells (near the sensor) are thinned evenly, every stride-th point in scan
@@ -169,6 +190,7 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     struct Span { int32_t begin, end; int8_t ox, oy, oz; };
     Span spans[27];
     float best_d2[64];
+    Eigen::Vector3f best_p[64];  // the kept points, local: no gather from the scan later
     for (int32_t cell = range.begin(); cell != range.end(); ++cell) {
       const int32_t c0 = s.cell_start[cell], c1 = s.cell_start[cell + 1];
       const Eigen::Vector3i& v0 = s.sorted_voxel[c0];
@@ -184,6 +206,7 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
         const float d2 = dx * dx + dy * dy + dz * dz;
         if (d2 < best_d2[slot]) {  // strict: ties keep the earlier point of the scan
           best_d2[slot] = d2;
+          best_p[slot] = p;
           kept[slot] = s.sorted_index[at];
         }
       }
@@ -199,10 +222,10 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
 
       for (int32_t slot = 0; slot < slots; ++slot) {
         if (kept[slot] < 0) continue;
-        const auto& q = scan.points[s.cropped[kept[slot]]];
+        const Eigen::Vector3f& q = best_p[slot];
         // Squared gap from q to the neighbouring cell on each side, per axis: cells the
         // ball cannot reach are skipped.
-        const float qc[3] = {q.x, q.y, q.z};
+        const float qc[3] = {q.x(), q.y(), q.z()};
         float gap2[3][3];
         for (int a = 0; a < 3; ++a) {
           const float below = qc[a] - ci[a] * cell_size, above = (ci[a] + 1) * cell_size - qc[a];
@@ -210,19 +233,22 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
           gap2[a][1] = 0.0f;
           gap2[a][2] = above * above;
         }
-        internal::NeighbourMoments m;
+        internal::CoordSpan reach[27];
+        int num_reach = 0;
         for (int sp_i = 0; sp_i < num_spans; ++sp_i) {
           const Span& sp = spans[sp_i];
           if (gap2[0][sp.ox] + gap2[1][sp.oy] + gap2[2][sp.oz] > r2) continue;
-          internal::AccumulateWithinRadius(s.thin_x.data() + sp.begin, s.thin_y.data() + sp.begin,
-                                           s.thin_z.data() + sp.begin, sp.end - sp.begin, q.x, q.y, q.z, r2, &m);
+          reach[num_reach++] = {s.thin_x.data() + sp.begin, s.thin_y.data() + sp.begin, s.thin_z.data() + sp.begin,
+                                sp.end - sp.begin};
         }
+        internal::NeighbourMoments m;
+        internal::AccumulateWithinRadius(reach, num_reach, q.x(), q.y(), q.z(), r2, &m);
         internal::PlaneFit fit;
         if (m.count >= min_nb) {
           fit = internal::FitPlane(m);
           if (fit.spread < min_spread) fit.score = -1.0f;
           // Orient towards the sensor so normals of one surface agree across scans.
-          if (fit.normal.dot(Eigen::Vector3f(q.x, q.y, q.z)) > 0.0f) fit.normal = -fit.normal;
+          if (fit.normal.dot(q) > 0.0f) fit.normal = -fit.normal;
         } else {
           fit.score = -1.0f;
         }
@@ -243,8 +269,13 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     std::nth_element(s.selected.begin(), s.selected.begin() + config_.max_points, s.selected.end(), better);
     s.selected.resize(config_.max_points);
   }
-  // Input order: deterministic, and time-ordered when the scan is.
-  std::sort(s.selected.begin(), s.selected.end(), [&](int32_t a, int32_t b) { return s.kept[a] < s.kept[b]; });
+  // Input order (deterministic, and time-ordered when the scan is): kept cropped indices
+  // are distinct, so placing each slot at its index and reading them in order sorts them.
+  s.slot_at.assign(n, -1);
+  for (int32_t j : s.selected) s.slot_at[s.kept[j]] = j;
+  s.selected.clear();
+  for (size_t i = 0; i < n; ++i)
+    if (s.slot_at[i] >= 0) s.selected.push_back(s.slot_at[i]);
 
   out.points.reserve(s.selected.size());
   for (int32_t j : s.selected) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cstdint>
 
 #if defined(__SSE2__)
 #include <emmintrin.h>
@@ -11,45 +12,64 @@ namespace whiteout::lidar::internal {
 
 void AccumulateWithinRadius(const float* x, const float* y, const float* z, int count, float qx, float qy,
                             float qz, float r2, NeighbourMoments* m) {
-  int i = 0;
+  const CoordSpan span{x, y, z, count};
+  AccumulateWithinRadius(&span, 1, qx, qy, qz, r2, m);
+}
+
+void AccumulateWithinRadius(const CoordSpan* spans, int num_spans, float qx, float qy, float qz, float r2,
+                            NeighbourMoments* m) {
 #if defined(__SSE2__)
-  if (count >= 4) {
-    const __m128 vqx = _mm_set1_ps(qx), vqy = _mm_set1_ps(qy), vqz = _mm_set1_ps(qz), vr2 = _mm_set1_ps(r2);
-    const __m128 one = _mm_set1_ps(1.0f);
-    __m128 n = _mm_setzero_ps(), sx = n, sy = n, sz = n, sxx = n, sxy = n, sxz = n, syy = n, syz = n, szz = n;
-    for (; i + 4 <= count; i += 4) {
+  const __m128 vqx = _mm_set1_ps(qx), vqy = _mm_set1_ps(qy), vqz = _mm_set1_ps(qz), vr2 = _mm_set1_ps(r2);
+  const __m128i lane = _mm_set_epi32(3, 2, 1, 0);
+  __m128i n = _mm_setzero_si128();
+  __m128 sx = _mm_setzero_ps(), sy = sx, sz = sx, sxx = sx, sxy = sx, sxz = sx, syy = sx, syz = sx, szz = sx;
+  for (int s = 0; s < num_spans; ++s) {
+    const float* x = spans[s].x;
+    const float* y = spans[s].y;
+    const float* z = spans[s].z;
+    const int count = spans[s].count;
+    const __m128i vcount = _mm_set1_epi32(count);
+    // Whole groups of four; the last group masks the lanes past count (the caller
+    // guarantees they are readable), so short spans need no scalar tail.
+    for (int i = 0; i < count; i += 4) {
       const __m128 dx = _mm_sub_ps(_mm_loadu_ps(x + i), vqx);
       const __m128 dy = _mm_sub_ps(_mm_loadu_ps(y + i), vqy);
       const __m128 dz = _mm_sub_ps(_mm_loadu_ps(z + i), vqz);
       const __m128 d2 = _mm_add_ps(_mm_add_ps(_mm_mul_ps(dx, dx), _mm_mul_ps(dy, dy)), _mm_mul_ps(dz, dz));
-      const __m128 in = _mm_cmple_ps(d2, vr2);
+      const __m128 valid = _mm_castsi128_ps(_mm_cmplt_epi32(_mm_add_epi32(lane, _mm_set1_epi32(i)), vcount));
+      const __m128 in = _mm_and_ps(_mm_cmple_ps(d2, vr2), valid);
       const __m128 mx = _mm_and_ps(in, dx), my = _mm_and_ps(in, dy), mz = _mm_and_ps(in, dz);
-      n = _mm_add_ps(n, _mm_and_ps(in, one));
+      n = _mm_sub_epi32(n, _mm_castps_si128(in));  // lanes in the ball are all ones = -1
       sx = _mm_add_ps(sx, mx);
       sy = _mm_add_ps(sy, my);
       sz = _mm_add_ps(sz, mz);
-      sxx = _mm_add_ps(sxx, _mm_mul_ps(mx, dx));
-      sxy = _mm_add_ps(sxy, _mm_mul_ps(mx, dy));
-      sxz = _mm_add_ps(sxz, _mm_mul_ps(mx, dz));
-      syy = _mm_add_ps(syy, _mm_mul_ps(my, dy));
-      syz = _mm_add_ps(syz, _mm_mul_ps(my, dz));
-      szz = _mm_add_ps(szz, _mm_mul_ps(mz, dz));
+      sxx = _mm_add_ps(sxx, _mm_mul_ps(mx, mx));
+      sxy = _mm_add_ps(sxy, _mm_mul_ps(mx, my));
+      sxz = _mm_add_ps(sxz, _mm_mul_ps(mx, mz));
+      syy = _mm_add_ps(syy, _mm_mul_ps(my, my));
+      syz = _mm_add_ps(syz, _mm_mul_ps(my, mz));
+      szz = _mm_add_ps(szz, _mm_mul_ps(mz, mz));
     }
-    auto sum = [](__m128 v) {
-      alignas(16) float a[4];
-      _mm_store_ps(a, v);
-      return (a[0] + a[1]) + (a[2] + a[3]);
-    };
-    m->count += static_cast<int>(sum(n));
-    m->sx += sum(sx); m->sy += sum(sy); m->sz += sum(sz);
-    m->sxx += sum(sxx); m->sxy += sum(sxy); m->sxz += sum(sxz);
-    m->syy += sum(syy); m->syz += sum(syz); m->szz += sum(szz);
+  }
+  auto sum = [](__m128 v) {
+    alignas(16) float a[4];
+    _mm_store_ps(a, v);
+    return (a[0] + a[1]) + (a[2] + a[3]);
+  };
+  alignas(16) int32_t c[4];
+  _mm_store_si128(reinterpret_cast<__m128i*>(c), n);
+  m->count += (c[0] + c[1]) + (c[2] + c[3]);
+  m->sx += sum(sx); m->sy += sum(sy); m->sz += sum(sz);
+  m->sxx += sum(sxx); m->sxy += sum(sxy); m->sxz += sum(sxz);
+  m->syy += sum(syy); m->syz += sum(syz); m->szz += sum(szz);
+#else
+  for (int s = 0; s < num_spans; ++s) {
+    for (int i = 0; i < spans[s].count; ++i) {
+      const float dx = spans[s].x[i] - qx, dy = spans[s].y[i] - qy, dz = spans[s].z[i] - qz;
+      if (dx * dx + dy * dy + dz * dz <= r2) m->Add(dx, dy, dz);
+    }
   }
 #endif
-  for (; i < count; ++i) {
-    const float dx = x[i] - qx, dy = y[i] - qy, dz = z[i] - qz;
-    if (dx * dx + dy * dy + dz * dz <= r2) m->Add(dx, dy, dz);
-  }
 }
 
 PlaneFit FitPlane(const NeighbourMoments& m) {

@@ -29,9 +29,23 @@ struct NeighbourMoments {
 };
 
 // Adds every point i < count with |p_i - q|^2 <= r2 (p_i = (x[i], y[i], z[i])) to `m`,
-// four at a time with SSE where available.
+// four at a time with SSE where available. x, y and z must be readable (finite values)
+// up to count rounded up to a multiple of 4: the last group's extra lanes are masked.
 void AccumulateWithinRadius(const float* x, const float* y, const float* z, int count, float qx, float qy,
                             float qz, float r2, NeighbourMoments* m);
+
+// A run of points as x, y, z arrays (the same readable-slack rule as above).
+struct CoordSpan {
+  const float* x;
+  const float* y;
+  const float* z;
+  int count;
+};
+
+// The same over several spans, with one reduction at the end: a kept point's neighbours
+// come from up to 27 short runs, and per-run reductions would cost more than the sums.
+void AccumulateWithinRadius(const CoordSpan* spans, int num_spans, float qx, float qy, float qz, float r2,
+                            NeighbourMoments* m);
 
 // Closed-form 3x3 eigen decomposition of the neighbourhood covariance.
 PlaneFit FitPlane(const NeighbourMoments& m);

@@ -72,7 +72,8 @@ TEST_CASE("vectorized neighbour sums match the scalar definition") {
   std::mt19937 rng(5);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
   for (int count : {0, 1, 3, 4, 7, 33, 200}) {
-    std::vector<float> x(count), y(count), z(count);
+    // Readable slack past count, inside the ball: it must be masked out.
+    std::vector<float> x(count + 3, 0.1f), y(count + 3, -0.2f), z(count + 3, 0.05f);
     for (int i = 0; i < count; ++i) x[i] = u(rng), y[i] = u(rng), z[i] = u(rng);
     const float qx = 0.1f, qy = -0.2f, qz = 0.05f, r2 = 0.6f * 0.6f;
     NeighbourMoments fast, ref;

@@ -19,7 +19,13 @@ inline uint64_t PackVoxel(int32_t ix, int32_t iy, int32_t iz) {
          ((uint64_t(uint32_t(iz + kBias)) & kMask) << 42);
 }
 
-inline int32_t VoxelCoord(float v, float inv_size) { return static_cast<int32_t>(std::floor(v * inv_size)); }
+// floor(v * inv_size) without a libm call (no SSE4.1 round instruction at -O2): truncate,
+// then step down for negative non-integers. Exact for |v * inv_size| < 2^31.
+inline int32_t VoxelCoord(float v, float inv_size) {
+  const float f = v * inv_size;
+  const int32_t i = static_cast<int32_t>(f);
+  return i - (f < static_cast<float>(i) ? 1 : 0);
+}
 
 class VoxelHashIndex {
  public:
