@@ -1,0 +1,377 @@
+#include "core/map/map_io.h"
+
+#include <doctest/doctest.h>
+
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include "core/map/internal/submap_file.h"
+#include "core/map/internal/test_chain.h"
+#include "tests/support/test_dir.h"
+
+namespace whiteout::map {
+namespace {
+
+namespace fs = std::filesystem;
+using geometry::SE3;
+using testing::Contains;
+using testing::FreshTestDir;
+
+cloud::PointCloud RandomSubmap(std::mt19937& rng, int n) {
+  std::uniform_real_distribution<float> u(-30.0f, 30.0f), unit(0.0f, 1.0f);
+  cloud::PointCloud c;
+  for (int i = 0; i < n; ++i) {
+    cloud::CloudPoint p;
+    p.position = Eigen::Vector3f(u(rng), u(rng), u(rng));
+    p.normal = Eigen::Vector3f(u(rng), u(rng), u(rng)).normalized();
+    p.score = unit(rng);
+    p.intensity = unit(rng);
+    p.dt_s = static_cast<float>(unit(rng) * 0.3f - 0.2f);  // float-exact, as AddScanToSubmap
+    c.points.push_back(p);
+  }
+  return c;
+}
+
+// A teach run of 5 vertices, a repeat run of 3 with two localization edges, random submaps.
+PoseGraph MakeGraph(uint32_t seed) {
+  std::mt19937 rng(seed);
+  PoseGraph g;
+  std::vector<SE3> teach, repeat;
+  for (int i = 0; i < 5; ++i) teach.push_back(internal::ArcPose(10.0 * i, 50.0, 0.0));
+  for (int i = 0; i < 3; ++i) repeat.push_back(internal::ArcPose(3.0 + 10.0 * i, 50.0, 0.4));
+  const auto t = internal::AddRun(&g, 0, teach, 1'606'417'230'000'000);
+  const auto r = internal::AddRun(&g, 1, repeat, 1'607'100'000'000'000);
+  for (int i : {0, 2}) {
+    Edge e;
+    e.from = t[i];
+    e.to = r[i];
+    e.kind = EdgeKind::kSpatial;
+    e.T_to_from = repeat[i].Inverse() * teach[i];
+    // A correlated covariance exercises all 36 entries.
+    geometry::Matrix6d A = geometry::Matrix6d::Random() * 0.01;
+    e.covariance = A * A.transpose() + internal::EdgeCovariance(0.1);
+    REQUIRE(g.AddEdge(e).ok());
+  }
+  for (VertexId id = 0; id < g.num_vertices(); ++id) {
+    cloud::PointCloud c = RandomSubmap(rng, 50 + 10 * static_cast<int>(id));
+    c.stamp_us = g.vertex(id).timestamp_us;
+    g.mutable_vertex(id).submap = std::move(c);
+  }
+  return g;
+}
+
+void ExpectSameGraph(const PoseGraph& a, const PoseGraph& b) {
+  REQUIRE(a.num_vertices() == b.num_vertices());
+  REQUIRE(a.num_edges() == b.num_edges());
+  for (VertexId id = 0; id < a.num_vertices(); ++id) {
+    const Vertex& va = a.vertex(id);
+    const Vertex& vb = b.vertex(id);
+    CHECK(va.id == vb.id);
+    CHECK(va.run == vb.run);
+    CHECK(va.timestamp_us == vb.timestamp_us);
+    CHECK(vb.submap.stamp_us == va.timestamp_us);
+    REQUIRE(va.submap.size() == vb.submap.size());
+    for (size_t i = 0; i < va.submap.size(); ++i) {
+      const cloud::CloudPoint& p = va.submap.points[i];
+      const cloud::CloudPoint& q = vb.submap.points[i];
+      // Bit-exact: float32 on disk is the storage type.
+      CHECK(p.position == q.position);
+      CHECK(p.normal == q.normal);
+      CHECK(p.score == q.score);
+      CHECK(p.intensity == q.intensity);
+      CHECK(p.dt_s == q.dt_s);
+    }
+  }
+  for (size_t i = 0; i < a.num_edges(); ++i) {
+    const Edge& ea = a.edges()[i];
+    const Edge& eb = b.edges()[i];
+    CHECK(ea.from == eb.from);
+    CHECK(ea.to == eb.to);
+    CHECK(ea.kind == eb.kind);
+    CHECK(ea.covariance == eb.covariance);  // exact: 17 significant digits
+    CHECK(ea.T_to_from.Translation() == eb.T_to_from.Translation());
+    // The rotation is re-projected onto SO(3) on load.
+    CHECK((ea.T_to_from.Rotation().Matrix() - eb.T_to_from.Rotation().Matrix()).norm() < 1e-15);
+  }
+}
+
+std::string ReadText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+void WriteText(const fs::path& p, const std::string& s) {
+  std::ofstream out(p, std::ios::binary | std::ios::trunc);
+  out << s;
+}
+
+// Replaces the first occurrence of `from` in a file; fails the test if absent.
+void Edit(const fs::path& p, const std::string& from, const std::string& to) {
+  std::string s = ReadText(p);
+  const size_t at = s.find(from);
+  REQUIRE(at != std::string::npos);
+  s.replace(at, from.size(), to);
+  WriteText(p, s);
+}
+
+// Sets token `index` of the graph.txt line starting with `prefix` (tokens 0..3 are
+// "edge from to kind", then 12 of T and 36 of covariance).
+void EditToken(const fs::path& graph_file, const std::string& prefix, size_t index,
+               const std::string& value) {
+  std::string s = ReadText(graph_file);
+  const size_t at = s.find("\n" + prefix + " ");
+  REQUIRE(at != std::string::npos);
+  const size_t end = s.find('\n', at + 1);
+  std::istringstream words(s.substr(at + 1, end - at - 1));
+  std::vector<std::string> w;
+  for (std::string t; words >> t;) w.push_back(t);
+  REQUIRE(index < w.size());
+  w[index] = value;
+  std::string line;
+  for (const std::string& x : w) line += (line.empty() ? "" : " ") + x;
+  s.replace(at + 1, end - at - 1, line);
+  WriteText(graph_file, s);
+}
+
+std::string LoadError(const fs::path& dir) {
+  Result<PoseGraph> g = LoadMap(dir);
+  REQUIRE(!g.ok());
+  return g.error().message;
+}
+
+TEST_CASE("SaveMap / LoadMap round trip is exact and the graph file reads as text") {
+  const fs::path root = FreshTestDir("map_round_trip");
+  const PoseGraph g = MakeGraph(1);
+  REQUIRE(SaveMap(g, root / "map").ok());
+  CHECK(fs::exists(root / "map" / "graph.txt"));
+  CHECK(fs::exists(root / "map" / "submaps" / "7.bin"));
+  // Nothing but the map is left beside it.
+  CHECK(std::distance(fs::directory_iterator(root), fs::directory_iterator()) == 1);
+  const std::string text = ReadText(root / "map" / "graph.txt");
+  CHECK(Contains(text, "whiteout_map 1\nvertices 8\nedges 8\n"));
+  CHECK(Contains(text, "\nvertex 5 1 1607100000000000 100\n"));
+  CHECK(Contains(text, "\nedge 0 5 spatial "));
+  CHECK(fs::file_size(root / "map" / "submaps" / "3.bin") ==
+        internal::kSubmapHeaderBytes + 80 * internal::kSubmapPointBytes);
+
+  const Result<PoseGraph> loaded = LoadMap(root / "map");
+  REQUIRE(loaded.ok());
+  ExpectSameGraph(g, *loaded);
+  // Saving what was loaded gives the same submap bytes (graph.txt may differ in the last
+  // digit of a rotation entry, re-projected onto SO(3) on load).
+  REQUIRE(SaveMap(*loaded, root / "again").ok());
+  CHECK(ReadText(root / "again" / "submaps" / "4.bin") ==
+        ReadText(root / "map" / "submaps" / "4.bin"));
+}
+
+TEST_CASE("The submap file is little-endian float32 x y z nx ny nz score intensity dt") {
+  cloud::PointCloud c;
+  c.stamp_us = 0x0102030405060708LL;
+  cloud::CloudPoint p;
+  p.position = Eigen::Vector3f(1.0f, -2.0f, 0.5f);
+  p.normal = Eigen::Vector3f(0, 0, 1);
+  p.score = 0.25f;
+  p.intensity = 0.75f;
+  p.dt_s = -0.125;
+  c.points.push_back(p);
+  const Result<std::string> bytes = internal::EncodeSubmap(c);
+  REQUIRE(bytes.ok());
+  REQUIRE(bytes->size() == 32 + 36);
+  CHECK(bytes->substr(0, 8) == "WOSUBMAP");
+  CHECK(static_cast<unsigned char>((*bytes)[8]) == 1);    // version, low byte first
+  CHECK(static_cast<unsigned char>((*bytes)[12]) == 9);   // fields
+  CHECK(static_cast<unsigned char>((*bytes)[16]) == 1);   // count
+  CHECK(static_cast<unsigned char>((*bytes)[24]) == 0x08);  // stamp, low byte first
+  // x = 1.0f = 0x3f800000 little-endian: 00 00 80 3f.
+  CHECK(bytes->substr(32, 4) == std::string("\x00\x00\x80\x3f", 4));
+  // y = -2.0f = 0xc0000000.
+  CHECK(bytes->substr(36, 4) == std::string("\x00\x00\x00\xc0", 4));
+  // dt = -0.125f = 0xbe000000, the ninth field.
+  CHECK(bytes->substr(64, 4) == std::string("\x00\x00\x00\xbe", 4));
+  const Result<cloud::PointCloud> back = internal::DecodeSubmap(*bytes, "x.bin");
+  REQUIRE(back.ok());
+  CHECK(back->stamp_us == c.stamp_us);
+  CHECK(back->points[0].dt_s == -0.125);
+}
+
+TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
+  const fs::path root = FreshTestDir("map_bad_input");
+  const PoseGraph g = MakeGraph(2);
+  auto fresh = [&](const std::string& name) {
+    const fs::path dir = root / name;
+    REQUIRE(SaveMap(g, dir).ok());
+    return dir;
+  };
+
+  CHECK(Contains(LoadError(root / "nothing"), "does not exist"));
+
+  fs::path d = fresh("no_graph");
+  fs::remove(d / "graph.txt");
+  std::string e = LoadError(d);
+  CHECK(Contains(e, "graph.txt"));
+  CHECK(Contains(e, "missing"));
+
+  d = fresh("no_submap");
+  fs::remove(d / "submaps" / "6.bin");
+  e = LoadError(d);
+  CHECK(Contains(e, "6.bin"));
+  CHECK(Contains(e, "missing"));
+
+  d = fresh("bad_magic");
+  Edit(d / "submaps" / "2.bin", "WOSUBMAP", "WOSUBMAQ");
+  e = LoadError(d);
+  CHECK(Contains(e, "2.bin"));
+  CHECK(Contains(e, "bad magic"));
+
+  d = fresh("truncated");
+  {
+    const fs::path f = d / "submaps" / "3.bin";
+    fs::resize_file(f, fs::file_size(f) - 10);
+  }
+  e = LoadError(d);
+  CHECK(Contains(e, "3.bin"));
+  CHECK(Contains(e, "truncated"));
+
+  d = fresh("short_header");
+  fs::resize_file(d / "submaps" / "0.bin", 20);
+  e = LoadError(d);
+  CHECK(Contains(e, "0.bin"));
+  CHECK(Contains(e, "truncated header"));
+
+  d = fresh("trailing");
+  {
+    std::ofstream out(d / "submaps" / "1.bin", std::ios::binary | std::ios::app);
+    out << "xyz";
+  }
+  CHECK(Contains(LoadError(d), "trailing bytes"));
+
+  d = fresh("nan_point");
+  {
+    std::string s = ReadText(d / "submaps" / "4.bin");
+    const uint32_t nan_bits = 0x7fc00000;
+    for (int b = 0; b < 4; ++b) s[32 + 36 * 2 + 4 + b] = static_cast<char>(nan_bits >> (8 * b));
+    WriteText(d / "submaps" / "4.bin", s);
+  }
+  e = LoadError(d);
+  CHECK(Contains(e, "4.bin"));
+  CHECK(Contains(e, "point 2 field 1 is not finite"));
+
+  d = fresh("count_mismatch");
+  Edit(d / "graph.txt", "\nvertex 1 0 1606417231000000 60\n", "\nvertex 1 0 1606417231000000 61\n");
+  e = LoadError(d);
+  CHECK(Contains(e, "1.bin"));
+  CHECK(Contains(e, "says 61"));
+
+  d = fresh("stamp_mismatch");
+  Edit(d / "graph.txt", "\nvertex 1 0 1606417231000000 60\n", "\nvertex 1 0 1606417231000001 60\n");
+  CHECK(Contains(LoadError(d), "differs from vertex 1's timestamp_us"));
+
+  d = fresh("unknown_vertex");
+  Edit(d / "graph.txt", "\nedge 2 7 spatial ", "\nedge 2 17 spatial ");
+  e = LoadError(d);
+  CHECK(Contains(e, "graph.txt:"));
+  CHECK(Contains(e, "unknown vertex id 17"));
+
+  d = fresh("non_finite");
+  EditToken(d / "graph.txt", "edge 0 1 temporal", 4 + 3, "nan");  // T(0, 3)
+  e = LoadError(d);
+  CHECK(Contains(e, "graph.txt:"));
+  CHECK(Contains(e, "transform entry is not finite ('nan')"));
+
+  d = fresh("inf_covariance");
+  EditToken(d / "graph.txt", "edge 1 2 temporal", 16 + 7, "inf");  // covariance (1, 1)
+  CHECK(Contains(LoadError(d), "covariance entry is not finite"));
+
+  d = fresh("asymmetric");
+  EditToken(d / "graph.txt", "edge 0 1 temporal", 16 + 1, "0.5");  // covariance (0, 1)
+  e = LoadError(d);
+  CHECK(Contains(e, "graph.txt:"));
+  CHECK(Contains(e, "not symmetric"));
+
+  d = fresh("indefinite");
+  EditToken(d / "graph.txt", "edge 0 1 temporal", 16 + 0, "-1");  // covariance (0, 0)
+  CHECK(Contains(LoadError(d), "positive semidefinite"));
+
+  d = fresh("not_rotation");
+  Edit(d / "graph.txt", "\nedge 0 1 temporal ", "\nedge 0 1 temporal 2");  // 0.99.. -> 20.99..
+  CHECK(Contains(LoadError(d), "not a rotation"));
+
+  d = fresh("bad_kind");
+  Edit(d / "graph.txt", "\nedge 0 1 temporal ", "\nedge 0 1 sideways ");
+  CHECK(Contains(LoadError(d), "unknown edge kind 'sideways'"));
+
+  d = fresh("bad_count");
+  Edit(d / "graph.txt", "\nedges 8\n", "\nedges 10\n");
+  CHECK(Contains(LoadError(d), "declares 8 vertices and 10 edges"));
+
+  d = fresh("bad_version");
+  Edit(d / "graph.txt", "whiteout_map 1\n", "whiteout_map 2\n");
+  CHECK(Contains(LoadError(d), "unsupported format version 2"));
+
+  d = fresh("garbage_number");
+  Edit(d / "graph.txt", "\nvertex 3 0 ", "\nvertex 3 zero ");
+  CHECK(Contains(LoadError(d), "bad run 'zero'"));
+
+  d = fresh("empty_graph");
+  WriteText(d / "graph.txt", "");
+  CHECK(Contains(LoadError(d), "too short"));
+
+  d = fresh("short_edge");
+  Edit(d / "graph.txt", "\nedge 0 1 temporal ", "\nedge 0 1 temporal 1 ");
+  CHECK(Contains(LoadError(d), "'edge' line has 53 fields, expected 52"));
+}
+
+TEST_CASE("A failed save leaves no partial map and keeps the existing map intact") {
+  const fs::path root = FreshTestDir("map_failed_save");
+  // The target's parent is a file: nothing can be created.
+  WriteText(root / "file", "not a folder");
+  Status s = SaveMap(MakeGraph(3), root / "file" / "map");
+  REQUIRE(!s.ok());
+  CHECK(Contains(s.error().message, "file"));
+  CHECK(fs::is_regular_file(root / "file"));
+
+  // An existing map, then a save that fails half-way: the last vertex's submap cannot be
+  // written (a NaN point), after the others were.
+  const PoseGraph good = MakeGraph(4);
+  REQUIRE(SaveMap(good, root / "map").ok());
+  PoseGraph bad = MakeGraph(5);
+  bad.mutable_vertex(7).submap.points[3].position.y() = NAN;
+  s = SaveMap(bad, root / "map");
+  REQUIRE(!s.ok());
+  CHECK(Contains(s.error().message, "7.bin"));
+  CHECK(Contains(s.error().message, "non-finite"));
+  const Result<PoseGraph> still = LoadMap(root / "map");
+  REQUIRE(still.ok());
+  ExpectSameGraph(good, *still);
+  // No staging folder left behind.
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(root)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"file", "map"});
+
+  // A path that exists but is not a map is never replaced.
+  fs::create_directories(root / "photos");
+  WriteText(root / "photos" / "a.jpg", "x");
+  s = SaveMap(good, root / "photos");
+  REQUIRE(!s.ok());
+  CHECK(Contains(s.error().message, "not a map directory"));
+  CHECK(fs::exists(root / "photos" / "a.jpg"));
+
+  // A successful save over an existing map replaces it completely.
+  const PoseGraph other = MakeGraph(6);
+  REQUIRE(SaveMap(other, root / "map").ok());
+  const Result<PoseGraph> replaced = LoadMap(root / "map");
+  REQUIRE(replaced.ok());
+  ExpectSameGraph(other, *replaced);
+  names.clear();
+  for (const auto& entry : fs::directory_iterator(root)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{"file", "map", "photos"});
+}
+
+}  // namespace
+}  // namespace whiteout::map
