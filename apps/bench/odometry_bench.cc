@@ -4,6 +4,7 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <ctime>
 #include <string>
 
 #include "apps/runner/cached_sequence.h"
@@ -31,7 +32,7 @@ int Run(const std::string& data_root) {
   const runner::CachingSequence cached(**seq, true, true);
   fmt::print("odometry on a simulated 120 m window of boreas-2021-08-05-13-34 (1000 m in)\n");
   fmt::print("| sensor | frames | features a frame | preprocess ms | CT-ICP ms | map ms | "
-             "frames/s | CT-ICP iterations a frame |\n|---|---|---|---|---|---|---|---|\n");
+             "frames/s | CT-ICP iterations a frame | CPU ms a frame |\n|---|---|---|---|---|---|---|---|---|\n");
   for (const bool lidar : {true, false}) {
     const auto sensor = lidar ? sensors::Sensor::kLidar : sensors::Sensor::kRadar;
     const size_t n = std::min<size_t>(lidar ? 100 : 60, cached.FrameTimes(sensor).size());
@@ -39,10 +40,12 @@ int Run(const std::string& data_root) {
       if (lidar ? !cached.Lidar(i).ok() : !cached.Radar(i).ok()) return 1;
     }
     const auto config = lidar ? runner::OdometryConfig::Lidar() : runner::OdometryConfig::Radar();
-    double best = 1e9;
+    double best = 1e9, best_cpu = 0.0;
     runner::OdometryRun kept;
     for (int repeat = 0; repeat < 3; ++repeat) {  // best of 3: the machine is shared
+      const std::clock_t c0 = std::clock();
       auto run = runner::RunOdometry(cached, config, 0, n);
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       if (!run.ok()) {
         fmt::print(stderr, "odometry_bench: {}\n", run.error().message);
         return 1;
@@ -50,6 +53,7 @@ int Run(const std::string& data_root) {
       const double total = run->seconds_preprocess + run->seconds_icp + run->seconds_map;
       if (total < best) {
         best = total;
+        best_cpu = cpu;
         kept = std::move(*run);
       }
     }
@@ -60,10 +64,14 @@ int Run(const std::string& data_root) {
       iterations += static_cast<size_t>(f.iterations);
     }
     const double per = 1e3 / static_cast<double>(n);
-    fmt::print("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} |\n", lidar ? "lidar" : "radar",
-               n, features / n, kept.seconds_preprocess * per, kept.seconds_icp * per,
-               kept.seconds_map * per, static_cast<double>(n) / best,
-               static_cast<double>(iterations) / static_cast<double>(n > 1 ? n - 1 : 1));
+    // CPU time over all threads (includes fetching the cached frames): how much of the
+    // two cores the stages leave idle, e.g. for overlapping one frame's preprocessing
+    // with the previous frame's CT-ICP.
+    fmt::print("| {} | {} | {} | {:.1f} | {:.1f} | {:.1f} | {:.1f} | {:.2f} | {:.1f} |\n",
+               lidar ? "lidar" : "radar", n, features / n, kept.seconds_preprocess * per,
+               kept.seconds_icp * per, kept.seconds_map * per, static_cast<double>(n) / best,
+               static_cast<double>(iterations) / static_cast<double>(n > 1 ? n - 1 : 1),
+               best_cpu * per);
   }
   return 0;
 }

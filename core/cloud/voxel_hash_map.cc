@@ -93,13 +93,17 @@ bool VoxelHashMap::Add(const MapPoint& p) {
   int32_t& count = counts_[static_cast<size_t>(b)];
   if (count >= config_.max_points_per_voxel) return false;
   MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+  float* soa = &soa_[static_cast<size_t>(b) * 3 * stride_ + static_cast<size_t>(count)];
   if (config_.min_point_spacing_m > 0.0) {
     const float min_sq =
         static_cast<float>(config_.min_point_spacing_m * config_.min_point_spacing_m);
-    for (int i = 0; i < count; ++i)
-      if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
+    const float* xs = soa - count;
+    for (int i = 0; i < count; ++i) {
+      const float dx = xs[i] - p.position.x(), dy = xs[stride_ + i] - p.position.y(),
+                  dz = xs[2 * stride_ + i] - p.position.z();
+      if (dx * dx + dy * dy + dz * dz < min_sq) return false;
+    }
   }
-  float* soa = &soa_[static_cast<size_t>(b) * 3 * stride_ + static_cast<size_t>(count)];
   soa[0] = p.position.x();
   soa[stride_] = p.position.y();
   soa[2 * stride_] = p.position.z();
@@ -112,28 +116,35 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   const double v = config_.voxel_size_m;
   const double max_sq = max_distance_m * max_distance_m;
-  size_t kept = 0;
-  num_points_ = 0;
-  for (size_t b = 0; b < counts_.size(); ++b) {
+  // A far block is replaced by the last one: only the dropped blocks' worth of points
+  // move, not every block after the first dropped one. Block order is not observable
+  // through Nearest (it searches by voxel).
+  size_t b = 0;
+  bool removed = false;
+  while (b < counts_.size()) {
     const Key& k = block_keys_[b];
     const Eigen::Vector3d c((k.x + 0.5) * v, (k.y + 0.5) * v, (k.z + 0.5) * v);
-    if ((c - center).squaredNorm() > max_sq) continue;
-    if (kept != b) {
-      block_keys_[kept] = k;
-      counts_[kept] = counts_[b];
-      std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
-                  points_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
-      std::copy_n(soa_.begin() + static_cast<std::ptrdiff_t>(b * 3 * stride_), 3 * stride_,
-                  soa_.begin() + static_cast<std::ptrdiff_t>(kept * 3 * stride_));
+    if ((c - center).squaredNorm() <= max_sq) {
+      ++b;
+      continue;
     }
-    num_points_ += static_cast<size_t>(counts_[kept]);
-    ++kept;
+    removed = true;
+    num_points_ -= static_cast<size_t>(counts_[b]);
+    const size_t last = counts_.size() - 1;
+    if (b != last) {
+      block_keys_[b] = block_keys_[last];
+      counts_[b] = counts_[last];
+      std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(last * cap), cap,
+                  points_.begin() + static_cast<std::ptrdiff_t>(b * cap));
+      std::copy_n(soa_.begin() + static_cast<std::ptrdiff_t>(last * 3 * stride_), 3 * stride_,
+                  soa_.begin() + static_cast<std::ptrdiff_t>(b * 3 * stride_));
+    }
+    block_keys_.pop_back();
+    counts_.pop_back();
+    points_.resize(last * cap);
+    soa_.resize(last * 3 * stride_);
   }
-  block_keys_.resize(kept);
-  counts_.resize(kept);
-  points_.resize(kept * cap);
-  soa_.resize(kept * 3 * stride_);
-  Rehash(slots_.size());
+  if (removed) Rehash(slots_.size());
 }
 
 VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max_distance_m) const {

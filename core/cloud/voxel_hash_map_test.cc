@@ -105,6 +105,14 @@ TEST_CASE("removing far points keeps the near ones findable") {
   CHECK(map.NumPoints() == 40);  // voxel centres at x in [-9.5, 29.5]
   CHECK(map.Nearest(Eigen::Vector3f(25.4f, 0.5f, 0.5f), 0.5f).point != nullptr);
   CHECK(map.Nearest(Eigen::Vector3f(-30.5f, 0.5f, 0.5f), 0.9f).point == nullptr);
+  // Every kept point is still found at its own position, whichever block it moved to.
+  for (int i = -9; i <= 28; ++i) {
+    const Eigen::Vector3f p(static_cast<float>(i) + 0.5f, 0.5f, 0.5f);
+    const auto nn = map.Nearest(p, 0.1f);
+    REQUIRE(nn.point != nullptr);
+    CHECK(nn.point->position == p);
+  }
+  CHECK(map.Points().size() == 40);
   // Points can be added again after compaction.
   CHECK(map.Add(At(-30.5f, 0.5f, 0.5f)));
   CHECK(map.Nearest(Eigen::Vector3f(-30.4f, 0.5f, 0.5f), 0.5f).point != nullptr);

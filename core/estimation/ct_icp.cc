@@ -46,6 +46,7 @@ struct GroupContext {
   const std::vector<Matrix6x12d>& dT_dx;
   const std::vector<Vector6d>& w;
   const std::vector<Matrix6x12d>& dw_dx;
+  size_t stride;  // coarse iterations use every stride-th time-sorted point
 };
 
 // Lower triangle of H += a u u^T and of H += a J^T J (3 x 12 J); Run mirrors it at the end.
@@ -79,7 +80,10 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
     MatrixL K = MatrixL::Zero();
     VectorL g = VectorL::Zero();
     size_t matched = 0;
-    const bool single = c.group_start[u + 1] - c.group_start[u] == 1;
+    // The group's first point on the stride grid.
+    const size_t j_begin = (c.group_start[u] + c.stride - 1) / c.stride * c.stride;
+    if (j_begin >= c.group_start[u + 1]) continue;
+    const bool single = j_begin + c.stride >= c.group_start[u + 1];
     MatrixLx12 D;
     D.template topRows<6>() = c.dT_dx[u];
     if constexpr (L == 12) D.template bottomRows<6>() = c.dw_dx[u];
@@ -90,7 +94,7 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
     Eigen::Vector3d floor_q = Eigen::Vector3d::Zero();
     Eigen::Matrix3d floor_qq = Eigen::Matrix3d::Zero();
     const bool fast = L == 6 && c.p2plane && !single;
-    for (size_t j = c.group_start[u]; j < c.group_start[u + 1]; ++j) {
+    for (size_t j = j_begin; j < c.group_start[u + 1]; j += c.stride) {
       Eigen::Vector3d q = c.q_r[j];
       if constexpr (L == 6) {
         if (fast) {
@@ -289,7 +293,7 @@ Status CtIcp::Prepare(const CtIcpProblem& pb) {
 
 CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
                                                 const TrajectoryState& latest,
-                                                const AssociationGates& g) {
+                                                const AssociationGates& g, int stride) {
   const bool p2plane = config_.residual == IcpResidual::kPointToPlane;
   const bool doppler = config_.doppler && config_.doppler_beta != 0.0;
   const Matrix6d Ad_sr = pb.T_rs.Inverse().Adjoint();
@@ -306,7 +310,7 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
 
   GroupContext ctx{config_, g,     *pb.map, C_rs,         Ad_sr, config_.doppler_beta,
                    p2plane, q_s_,  q_r_,    group_start_, T_kr_, dT_dx_,
-                   w_,      dw_dx_};
+                   w_,      dw_dx_, static_cast<size_t>(std::max(1, stride))};
   // Deterministic: fixed chunks of 16 time groups summed in a fixed tree, so the result
   // does not depend on thread scheduling.
   const Accumulator acc = tbb::parallel_deterministic_reduce(
@@ -353,7 +357,8 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   for (int iter = 0; iter < config_.max_iterations; ++iter) {
     const AssociationGates& g =
         iter < config_.first_num_steps ? config_.initial_gates : config_.gates;
-    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g);
+    const int stride = iter < config_.coarse_num_steps ? config_.coarse_stride : 1;
+    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g, stride);
     result.num_matched = lin.num_matched;
     if (lin.num_matched < config_.min_matched_points)
       return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " + std::to_string(n) +

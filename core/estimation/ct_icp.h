@@ -37,6 +37,10 @@ struct CtIcpConfig {
   bool doppler = false;        // radar Doppler correction inside the error term
   double doppler_beta = 0.049;
   Convergence convergence;
+  // Coarse-to-fine: the first coarse_num_steps iterations use every coarse_stride-th point
+  // (in time order); 0 steps uses every point throughout.
+  int coarse_num_steps = 0;
+  int coarse_stride = 4;
   size_t min_matched_points = 20;
   double locked_dim_variance = 1e-6;  // covariance diagonal of dims planar motion locks
 
@@ -104,9 +108,10 @@ class CtIcp {
 
  private:
   Status Prepare(const CtIcpProblem& problem);
+  // Uses the time-sorted points j with j % stride == 0.
   CtIcpLinearization LinearizeMeasurements(const CtIcpProblem& problem,
                                            const TrajectoryState& latest,
-                                           const AssociationGates& gates);
+                                           const AssociationGates& gates, int stride = 1);
 
   CtIcpConfig config_;
   Matrix6d qc_;

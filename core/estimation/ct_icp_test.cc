@@ -102,6 +102,47 @@ TEST_CASE("CT-ICP recovers pose and velocity of a distorted lidar sweep; rigid I
   CHECK(r->pose_covariance.diagonal().minCoeff() > 0.0);
 }
 
+TEST_CASE("coarse-to-fine iterations reach the same solution as full-resolution ones") {
+  LidarCase c = MakeLidarCase();
+  TrajectoryState guess = c.prev;
+  guess.T_rk = SE3::Exp(Twist(0.3, -0.2, 0.05, 0.005, -0.005, 0.02)) * SE3::Exp(0.1 * c.prev.w) *
+               c.prev.T_rk;
+  guess.w += Twist(-2.0, 0.5, 0.0, 0.0, 0.0, 0.1);
+  CtIcpConfig full_cfg = CtIcpConfig::Lidar();
+  full_cfg.coarse_num_steps = 0;
+  CtIcpConfig coarse_cfg = full_cfg;
+  coarse_cfg.coarse_num_steps = 2;
+  coarse_cfg.coarse_stride = 4;
+  CtIcp full(full_cfg), coarse(coarse_cfg);
+  const auto rf = full.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  const auto rc = coarse.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  REQUIRE(rf.ok());
+  REQUIRE(rc.ok());
+  CHECK(rc->converged);
+  CHECK(rc->num_matched == rf->num_matched);  // the last iteration uses every point
+  CHECK(TransError(rc->state.T_rk, c.truth.T_rk) < 0.01);
+  CHECK(TransError(rc->state.T_rk, rf->state.T_rk) < 2e-3);
+  CHECK((rc->state.T_rk * rf->state.T_rk.Inverse()).Log().tail<3>().norm() < 5e-4);
+  CHECK((rc->state.w - rf->state.w).head<3>().norm() < 0.05);
+  std::printf("full: %d iterations, coarse-to-fine: %d (2 at 1/4 of the points)\n", rf->iterations,
+              rc->iterations);
+}
+
+TEST_CASE("CT-ICP sums are reproducible run to run") {
+  LidarCase c = MakeLidarCase();
+  TrajectoryState guess = c.prev;
+  guess.T_rk = SE3::Exp(0.1 * c.prev.w) * c.prev.T_rk;
+  CtIcp a(CtIcpConfig::Lidar()), b(CtIcpConfig::Lidar());
+  const auto ra = a.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  const auto rb = b.Run({&c.scan, c.T_rs, c.prev, guess, &c.map});
+  REQUIRE(ra.ok());
+  REQUIRE(rb.ok());
+  // Bit-identical: the reduction order does not depend on thread scheduling.
+  CHECK(ra->state.T_rk.Matrix() == rb->state.T_rk.Matrix());
+  CHECK(ra->state.w == rb->state.w);
+  CHECK(ra->covariance == rb->covariance);
+}
+
 TEST_CASE("undistorting with the solved trajectory puts the sweep on the map") {
   LidarCase c = MakeLidarCase();
   const WnoaInterpolator truth(c.prev, c.truth);

@@ -35,11 +35,10 @@ class VoxelHashIndex {
   void Reset(size_t expected) {
     size_t cap = 16;
     while (cap < 2 * expected) cap <<= 1;
-    if (keys_.size() != cap) {
-      keys_.assign(cap, kEmptyKey);
-      values_.assign(cap, kMissing);
+    if (slots_.size() != cap) {
+      slots_.assign(cap, Slot{});
     } else {
-      std::fill(keys_.begin(), keys_.end(), kEmptyKey);
+      std::fill(slots_.begin(), slots_.end(), Slot{});
     }
     mask_ = cap - 1;
     size_ = 0;
@@ -47,13 +46,14 @@ class VoxelHashIndex {
 
   // The id stored for `key`; if absent, stores `id_if_new` and returns it.
   int32_t FindOrInsert(uint64_t key, int32_t id_if_new) {
-    if (2 * (size_ + 1) > keys_.size()) Grow();
+    if (2 * (size_ + 1) > slots_.size()) Grow();
     size_t slot = Hash(key) & mask_;
     while (true) {
-      if (keys_[slot] == key) return values_[slot];
-      if (keys_[slot] == kEmptyKey) {
-        keys_[slot] = key;
-        values_[slot] = id_if_new;
+      Slot& e = slots_[slot];
+      if (e.key == key) return e.value;
+      if (e.key == kEmptyKey) {
+        e.key = key;
+        e.value = id_if_new;
         ++size_;
         return id_if_new;
       }
@@ -62,11 +62,12 @@ class VoxelHashIndex {
   }
 
   int32_t Find(uint64_t key) const {
-    if (keys_.empty()) return kMissing;
+    if (slots_.empty()) return kMissing;
     size_t slot = Hash(key) & mask_;
     while (true) {
-      if (keys_[slot] == key) return values_[slot];
-      if (keys_[slot] == kEmptyKey) return kMissing;
+      const Slot& e = slots_[slot];
+      if (e.key == key) return e.value;
+      if (e.key == kEmptyKey) return kMissing;
       slot = (slot + 1) & mask_;
     }
   }
@@ -76,17 +77,14 @@ class VoxelHashIndex {
  private:
   // Doubles the table when it would pass half full, so an underestimate stays correct.
   void Grow() {
-    std::vector<uint64_t> old_keys(std::max<size_t>(32, 2 * keys_.size()), kEmptyKey);
-    std::vector<int32_t> old_values(old_keys.size(), kMissing);
-    old_keys.swap(keys_);
-    old_values.swap(values_);
-    mask_ = keys_.size() - 1;
-    for (size_t i = 0; i < old_keys.size(); ++i) {
-      if (old_keys[i] == kEmptyKey) continue;
-      size_t slot = Hash(old_keys[i]) & mask_;
-      while (keys_[slot] != kEmptyKey) slot = (slot + 1) & mask_;
-      keys_[slot] = old_keys[i];
-      values_[slot] = old_values[i];
+    std::vector<Slot> old(std::max<size_t>(32, 2 * slots_.size()));
+    old.swap(slots_);
+    mask_ = slots_.size() - 1;
+    for (const Slot& e : old) {
+      if (e.key == kEmptyKey) continue;
+      size_t slot = Hash(e.key) & mask_;
+      while (slots_[slot].key != kEmptyKey) slot = (slot + 1) & mask_;
+      slots_[slot] = e;
     }
   }
 
@@ -97,8 +95,12 @@ class VoxelHashIndex {
     k ^= k >> 33;
     return k;
   }
-  std::vector<uint64_t> keys_;
-  std::vector<int32_t> values_;
+  // Key and value side by side: a probe touches one cache line, not two.
+  struct Slot {
+    uint64_t key = kEmptyKey;
+    int32_t value = kMissing;
+  };
+  std::vector<Slot> slots_;
   uint64_t mask_ = 0;
   size_t size_ = 0;
 };
