@@ -60,4 +60,16 @@ Result<LocalizationPrior> ComputeLocalizationPrior(const PoseGraph& graph, Verte
   return FindClosestMapVertex(graph, m_prime, T_r_mprime, config);
 }
 
+Edge MakeLocalizationEdge(VertexId k, VertexId m, const UncertainTransform& T_rk,
+                          const UncertainTransform& T_rm) {
+  const UncertainTransform T_km = Compose(Invert(T_rk), T_rm);
+  Edge e;
+  e.from = m;
+  e.to = k;
+  e.kind = EdgeKind::kSpatial;
+  e.T_to_from = T_km.T;
+  e.covariance = T_km.covariance;
+  return e;
+}
+
 }  // namespace whiteout::map

@@ -39,4 +39,11 @@ Result<LocalizationPrior> ComputeLocalizationPrior(const PoseGraph& graph, Verte
                                                    VertexId k_prime, VertexId m_prime,
                                                    const LocalizationPriorConfig& config = {});
 
+// The edge a successful localization adds (paper, eq. 2): T_km = T_rk^-1 T_rm, from map
+// vertex m to repeat vertex k, with the covariances of the odometry T_rk and of the
+// localization T_rm compounded as independent. Add it with PoseGraph::SetEdge so a newer
+// result for the same pair replaces the older one.
+Edge MakeLocalizationEdge(VertexId k, VertexId m, const UncertainTransform& T_rk,
+                          const UncertainTransform& T_rm);
+
 }  // namespace whiteout::map

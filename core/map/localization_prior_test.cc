@@ -141,5 +141,30 @@ TEST_CASE("Localization prior errors: unknown vertices and a k' not joined to m'
   CHECK(!FindClosestMapVertex(s.graph, 999, T_rk).ok());
 }
 
+TEST_CASE("MakeLocalizationEdge: T_km = T_rk^-1 T_rm, then the next prior goes through it") {
+  Scenario s = MakeScenario(kTeachVertices, 2);
+  SE3 T_wr;
+  // Live robot at 38 m, odometry relative to repeat vertex 3 (34 m); prior from k' = 2.
+  Result<LocalizationPrior> prior = PriorAt(s, 38.0, 3, 2, 2, 5, &T_wr);
+  REQUIRE(prior.ok());
+  REQUIRE(prior->m == s.t[4]);
+  const UncertainTransform T_rk{T_wr.Inverse() * s.repeat[3], internal::EdgeCovariance(0.5)};
+  const UncertainTransform T_rm{prior->T_rm_check.T, internal::EdgeCovariance(0.02)};
+  const Edge e = MakeLocalizationEdge(s.r[3], prior->m, T_rk, T_rm);
+  CHECK(e.from == s.t[4]);
+  CHECK(e.to == s.r[3]);
+  CHECK(e.kind == EdgeKind::kSpatial);
+  CHECK((e.T_to_from.Matrix() - (s.repeat[3].Inverse() * s.teach[4]).Matrix()).norm() < 1e-9);
+  const UncertainTransform expected = Compose(Invert(T_rk), T_rm);
+  CHECK((e.covariance - expected.covariance).norm() < 1e-15);
+  REQUIRE(s.graph.SetEdge(e).ok());
+  REQUIRE(s.graph.SetEdge(e).ok());  // a newer result replaces, not duplicates
+  // Now k' = 3, m' = 4: the next prior from there finds the same answer.
+  prior = PriorAt(s, 47.0, 4, 3, 4, 5, &T_wr);
+  REQUIRE(prior.ok());
+  CHECK(prior->m == s.t[5]);
+  CHECK((prior->T_rm_check.T.Matrix() - (T_wr.Inverse() * s.teach[5]).Matrix()).norm() < 1e-9);
+}
+
 }  // namespace
 }  // namespace whiteout::map

@@ -299,6 +299,11 @@ Status SaveMap(const PoseGraph& graph, const fs::path& map_dir) {
   };
   for (const Vertex& v : graph.vertices()) {
     const fs::path rel = SubmapRelativePath(v.id);
+    if (v.submap.stamp_us != v.timestamp_us) {
+      return fail(Error{(target / rel).string() + ": vertex " + std::to_string(v.id) +
+                        "'s submap stamp " + std::to_string(v.submap.stamp_us) +
+                        " differs from its timestamp_us " + std::to_string(v.timestamp_us)});
+    }
     Result<std::string> bytes = internal::EncodeSubmap(v.submap);
     if (!bytes) {
       return fail(Error{(target / rel).string() + ": vertex " + std::to_string(v.id) + ": " +

@@ -353,6 +353,14 @@ TEST_CASE("A failed save leaves no partial map and keeps the existing map intact
   std::sort(names.begin(), names.end());
   CHECK(names == std::vector<std::string>{"file", "map"});
 
+  // A submap whose stamp is not its vertex's would load with the wrong point times.
+  PoseGraph restamped = MakeGraph(7);
+  restamped.mutable_vertex(2).submap.stamp_us += 1;
+  s = SaveMap(restamped, root / "map");
+  REQUIRE(!s.ok());
+  CHECK(Contains(s.error().message, "differs from its timestamp_us"));
+  CHECK(LoadMap(root / "map").ok());
+
   // A path that exists but is not a map is never replaced.
   fs::create_directories(root / "photos");
   WriteText(root / "photos" / "a.jpg", "x");

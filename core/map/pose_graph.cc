@@ -19,7 +19,14 @@ const char* EdgeKindName(EdgeKind kind) {
 
 VertexId PoseGraph::AddVertex(RunId run, int64_t timestamp_us, cloud::PointCloud submap) {
   const VertexId id = static_cast<VertexId>(vertices_.size());
-  submap.stamp_us = timestamp_us;
+  if (submap.stamp_us != timestamp_us) {
+    // Keep each point's absolute time: re-reference dt_s to the vertex's stamp.
+    const double shift_s = static_cast<double>(submap.stamp_us - timestamp_us) * 1e-6;
+    for (cloud::CloudPoint& p : submap.points) {
+      p.dt_s = static_cast<double>(static_cast<float>(p.dt_s + shift_s));
+    }
+    submap.stamp_us = timestamp_us;
+  }
   vertices_.push_back(Vertex{id, run, timestamp_us, std::move(submap)});
   adjacency_.emplace_back();
   return id;

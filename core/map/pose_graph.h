@@ -51,8 +51,8 @@ struct Edge {
 
 class PoseGraph {
  public:
-  // Ids are dense and assigned in order (0, 1, 2, ...). The submap's stamp is set to
-  // timestamp_us.
+  // Ids are dense and assigned in order (0, 1, 2, ...). The submap is re-stamped to
+  // timestamp_us, its points' dt_s shifted to match (rounded to float32, as on disk).
   VertexId AddVertex(RunId run, int64_t timestamp_us, cloud::PointCloud submap = {});
 
   // Rejects unknown ids, self loops, a second edge between the same two vertices, a temporal
@@ -66,6 +66,8 @@ class PoseGraph {
   size_t num_vertices() const { return vertices_.size(); }
   size_t num_edges() const { return edges_.size(); }
   bool HasVertex(VertexId id) const { return id < vertices_.size(); }
+  // vertex(), mutable_vertex() and EdgesOf() require an existing id (HasVertex). Keep
+  // submap.stamp_us == timestamp_us when replacing a submap: SaveMap refuses otherwise.
   const Vertex& vertex(VertexId id) const { return vertices_[id]; }
   Vertex& mutable_vertex(VertexId id) { return vertices_[id]; }
   const std::vector<Vertex>& vertices() const { return vertices_; }

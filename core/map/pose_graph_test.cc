@@ -37,11 +37,19 @@ TEST_CASE("PoseGraph assigns dense ids and stamps the submap with the vertex tim
   CHECK(g.num_vertices() == 3);
   CHECK(g.vertex(0).submap.stamp_us == 100);
   CHECK(g.vertex(0).submap.size() == 3);
+  // dt_s follows the new stamp: a point at 5 us + 0.5 s is at 100 us + 0.499905 s.
+  cloud::PointCloud timed;
+  timed.stamp_us = 5;
+  timed.points.resize(1);
+  timed.points[0].dt_s = 0.5;
+  const VertexId timed_id = g.AddVertex(2, 100, timed);
+  CHECK(g.vertex(timed_id).submap.points[0].dt_s == doctest::Approx(0.499905).epsilon(1e-7));
   CHECK(g.vertex(2).run == 1);
   CHECK(g.RunVertices(0) == std::vector<VertexId>{0, 1});
   CHECK(g.LatestVertex(0) == VertexId{1});
   CHECK(g.LatestVertex(1) == VertexId{2});
-  CHECK(!g.LatestVertex(2).has_value());
+  CHECK(g.LatestVertex(2) == VertexId{3});
+  CHECK(!g.LatestVertex(3).has_value());
 }
 
 TEST_CASE("PoseGraph::AddEdge rejects malformed edges with a message saying why") {
