@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -9,6 +11,7 @@
 
 #include "core/map/internal/submap_file.h"
 #include "core/map/internal/test_chain.h"
+#include "core/map/submap.h"
 #include "tests/support/test_dir.h"
 
 namespace whiteout::map {
@@ -166,6 +169,25 @@ TEST_CASE("SaveMap / LoadMap round trip is exact and the graph file reads as tex
   REQUIRE(SaveMap(*loaded, root / "again").ok());
   CHECK(ReadText(root / "again" / "submaps" / "4.bin") ==
         ReadText(root / "map" / "submaps" / "4.bin"));
+}
+
+TEST_CASE("A submap built by SubmapAccumulator round-trips bit-exactly") {
+  const fs::path root = FreshTestDir("map_accumulated");
+  std::mt19937 rng(11);
+  SubmapAccumulator acc(SubmapConfig{3, 0.3});
+  for (int s = 0; s < 4; ++s) {
+    cloud::PointCloud scan = RandomSubmap(rng, 500);
+    scan.stamp_us = 1'000'000 + 100'000 * s;
+    for (cloud::CloudPoint& p : scan.points) p.dt_s = 0.1 * std::sin(p.dt_s * 1e3);  // double
+    acc.AddScan(scan, internal::ArcPose(1.5 * s, 30.0, 0.0));
+  }
+  PoseGraph g;
+  g.AddVertex(0, 1'350'000, acc.Build(internal::ArcPose(4.0, 30.0, 0.0), 1'350'000));
+  REQUIRE(g.vertex(0).submap.size() > 1000);
+  REQUIRE(SaveMap(g, root / "map").ok());
+  const Result<PoseGraph> loaded = LoadMap(root / "map");
+  REQUIRE(loaded.ok());
+  ExpectSameGraph(g, *loaded);
 }
 
 TEST_CASE("The submap file is little-endian float32 x y z nx ny nz score intensity dt") {
