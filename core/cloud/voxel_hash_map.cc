@@ -4,6 +4,10 @@
 #include <cmath>
 #include <limits>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 namespace whiteout::cloud {
 namespace {
 
@@ -17,13 +21,14 @@ bool Indexable(const Eigen::Vector3f& p) {
 VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
     : config_(config), inv_voxel_(static_cast<float>(1.0 / config.voxel_size_m)) {
   config_.max_points_per_voxel = std::max(1, config_.max_points_per_voxel);
+  stride_ = (static_cast<size_t>(config_.max_points_per_voxel) + 3) / 4 * 4;
   Rehash(1024);
 }
 
 void VoxelHashMap::Reserve(size_t num_voxels) {
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   points_.reserve(num_voxels * cap);
-  positions_.reserve(num_voxels * cap);
+  soa_.reserve(num_voxels * 3 * stride_);
   counts_.reserve(num_voxels);
   block_keys_.reserve(num_voxels);
   size_t want = 1024;
@@ -33,17 +38,23 @@ void VoxelHashMap::Reserve(size_t num_voxels) {
 
 void VoxelHashMap::Clear() {
   points_.clear();
-  positions_.clear();
+  soa_.clear();
   counts_.clear();
   block_keys_.clear();
   num_points_ = 0;
   for (Slot& s : slots_) s.block = -1;
 }
 
+namespace {
+// floor() without a libm call (no SSE4.1 rounding at -O2); exact for |v| < 2^31.
+inline int32_t FloorToInt(float v) {
+  const int32_t i = static_cast<int32_t>(v);
+  return i - (v < static_cast<float>(i) ? 1 : 0);
+}
+}  // namespace
+
 VoxelHashMap::Key VoxelHashMap::KeyOf(const Eigen::Vector3f& p) const {
-  return {static_cast<int32_t>(std::floor(p.x() * inv_voxel_)),
-          static_cast<int32_t>(std::floor(p.y() * inv_voxel_)),
-          static_cast<int32_t>(std::floor(p.z() * inv_voxel_))};
+  return {FloorToInt(p.x() * inv_voxel_), FloorToInt(p.y() * inv_voxel_), FloorToInt(p.z() * inv_voxel_)};
 }
 
 int32_t VoxelHashMap::FindOrInsert(const Key& k) {
@@ -60,7 +71,7 @@ int32_t VoxelHashMap::FindOrInsert(const Key& k) {
     counts_.push_back(0);
     block_keys_.push_back(k);
     points_.resize(points_.size() + static_cast<size_t>(config_.max_points_per_voxel));
-    positions_.resize(points_.size());
+    soa_.resize(soa_.size() + 3 * stride_, 0.0f);
     return s.block;
   }
 }
@@ -82,13 +93,20 @@ bool VoxelHashMap::Add(const MapPoint& p) {
   int32_t& count = counts_[static_cast<size_t>(b)];
   if (count >= config_.max_points_per_voxel) return false;
   MapPoint* block = &points_[static_cast<size_t>(b) * cap];
+  float* soa = &soa_[static_cast<size_t>(b) * 3 * stride_ + static_cast<size_t>(count)];
   if (config_.min_point_spacing_m > 0.0) {
     const float min_sq =
         static_cast<float>(config_.min_point_spacing_m * config_.min_point_spacing_m);
-    for (int i = 0; i < count; ++i)
-      if ((block[i].position - p.position).squaredNorm() < min_sq) return false;
+    const float* xs = soa - count;
+    for (int i = 0; i < count; ++i) {
+      const float dx = xs[i] - p.position.x(), dy = xs[stride_ + i] - p.position.y(),
+                  dz = xs[2 * stride_ + i] - p.position.z();
+      if (dx * dx + dy * dy + dz * dz < min_sq) return false;
+    }
   }
-  positions_[static_cast<size_t>(b) * cap + static_cast<size_t>(count)] = p.position;
+  soa[0] = p.position.x();
+  soa[stride_] = p.position.y();
+  soa[2 * stride_] = p.position.z();
   block[count++] = p;
   ++num_points_;
   return true;
@@ -98,28 +116,35 @@ void VoxelHashMap::RemoveFarPoints(const Eigen::Vector3d& center, double max_dis
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   const double v = config_.voxel_size_m;
   const double max_sq = max_distance_m * max_distance_m;
-  size_t kept = 0;
-  num_points_ = 0;
-  for (size_t b = 0; b < counts_.size(); ++b) {
+  // A far block is replaced by the last one: only the dropped blocks' worth of points
+  // move, not every block after the first dropped one. Block order is not observable
+  // through Nearest (it searches by voxel).
+  size_t b = 0;
+  bool removed = false;
+  while (b < counts_.size()) {
     const Key& k = block_keys_[b];
     const Eigen::Vector3d c((k.x + 0.5) * v, (k.y + 0.5) * v, (k.z + 0.5) * v);
-    if ((c - center).squaredNorm() > max_sq) continue;
-    if (kept != b) {
-      block_keys_[kept] = k;
-      counts_[kept] = counts_[b];
-      std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
-                  points_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
-      std::copy_n(positions_.begin() + static_cast<std::ptrdiff_t>(b * cap), cap,
-                  positions_.begin() + static_cast<std::ptrdiff_t>(kept * cap));
+    if ((c - center).squaredNorm() <= max_sq) {
+      ++b;
+      continue;
     }
-    num_points_ += static_cast<size_t>(counts_[kept]);
-    ++kept;
+    removed = true;
+    num_points_ -= static_cast<size_t>(counts_[b]);
+    const size_t last = counts_.size() - 1;
+    if (b != last) {
+      block_keys_[b] = block_keys_[last];
+      counts_[b] = counts_[last];
+      std::copy_n(points_.begin() + static_cast<std::ptrdiff_t>(last * cap), cap,
+                  points_.begin() + static_cast<std::ptrdiff_t>(b * cap));
+      std::copy_n(soa_.begin() + static_cast<std::ptrdiff_t>(last * 3 * stride_), 3 * stride_,
+                  soa_.begin() + static_cast<std::ptrdiff_t>(b * 3 * stride_));
+    }
+    block_keys_.pop_back();
+    counts_.pop_back();
+    points_.resize(last * cap);
+    soa_.resize(last * 3 * stride_);
   }
-  block_keys_.resize(kept);
-  counts_.resize(kept);
-  points_.resize(kept * cap);
-  positions_.resize(kept * cap);
-  Rehash(slots_.size());
+  if (removed) Rehash(slots_.size());
 }
 
 VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max_distance_m) const {
@@ -137,21 +162,59 @@ VoxelHashMap::Neighbor VoxelHashMap::Nearest(const Eigen::Vector3f& q, float max
     lo_sq[a] = lo * lo;
     hi_sq[a] = (v - lo) * (v - lo);
   }
+  // Per voxel: the smallest distance and the last point attaining it, kept when it is
+  // <= the best so far (the same answer as a sequential scan updating on <=).
   auto scan_voxel = [&](int32_t dx, int32_t dy, int32_t dz) {
     const int32_t b = Find(Key{k.x + dx, k.y + dy, k.z + dz});
     if (b < 0) return;
-    const size_t first = static_cast<size_t>(b) * cap;
-    const Eigen::Vector3f* pos = &positions_[first];
     const int32_t n = counts_[static_cast<size_t>(b)];
+    const float* xs = &soa_[static_cast<size_t>(b) * 3 * stride_];
+    const float* ys = xs + stride_;
+    const float* zs = ys + stride_;
+    float block_best = std::numeric_limits<float>::infinity();
     int32_t hit = -1;
+#if defined(__SSE2__)
+    const __m128 qx = _mm_set1_ps(q.x()), qy = _mm_set1_ps(q.y()), qz = _mm_set1_ps(q.z());
+    const __m128i lane = _mm_set_epi32(3, 2, 1, 0);
+    __m128 vbest = _mm_set1_ps(std::numeric_limits<float>::infinity());
+    __m128i vidx = _mm_set1_epi32(-1);
+    for (int32_t i = 0; i < n; i += 4) {  // stride_ is a multiple of 4: whole groups are readable
+      const __m128 ddx = _mm_sub_ps(_mm_loadu_ps(xs + i), qx);
+      const __m128 ddy = _mm_sub_ps(_mm_loadu_ps(ys + i), qy);
+      const __m128 ddz = _mm_sub_ps(_mm_loadu_ps(zs + i), qz);
+      const __m128 d = _mm_add_ps(_mm_add_ps(_mm_mul_ps(ddx, ddx), _mm_mul_ps(ddy, ddy)), _mm_mul_ps(ddz, ddz));
+      const __m128i idx = _mm_add_epi32(lane, _mm_set1_epi32(i));
+      const __m128 valid = _mm_castsi128_ps(_mm_cmplt_epi32(idx, _mm_set1_epi32(n)));
+      // Later points win ties, as sequentially; lanes past n never win.
+      const __m128 take = _mm_and_ps(_mm_cmple_ps(d, vbest), valid);
+      vbest = _mm_or_ps(_mm_and_ps(take, d), _mm_andnot_ps(take, vbest));
+      vidx = _mm_or_si128(_mm_and_si128(_mm_castps_si128(take), idx), _mm_andnot_si128(_mm_castps_si128(take), vidx));
+    }
+    alignas(16) float lb[4];
+    alignas(16) int32_t li[4];
+    _mm_store_ps(lb, vbest);
+    _mm_store_si128(reinterpret_cast<__m128i*>(li), vidx);
+    for (int l = 0; l < 4; ++l) {
+      if (li[l] < 0) continue;
+      if (lb[l] < block_best || (lb[l] == block_best && li[l] > hit)) {
+        block_best = lb[l];
+        hit = li[l];
+      }
+    }
+#else
     for (int32_t i = 0; i < n; ++i) {
-      const float d = (pos[i] - q).squaredNorm();
-      if (d <= best_sq) {
-        best_sq = d;
+      const float ddx = xs[i] - q.x(), ddy = ys[i] - q.y(), ddz = zs[i] - q.z();
+      const float d = ddx * ddx + ddy * ddy + ddz * ddz;
+      if (d <= block_best) {
+        block_best = d;
         hit = i;
       }
     }
-    if (hit >= 0) best.point = &points_[first + static_cast<size_t>(hit)];
+#endif
+    if (hit >= 0 && block_best <= best_sq) {
+      best_sq = block_best;
+      best.point = &points_[static_cast<size_t>(b) * cap + static_cast<size_t>(hit)];
+    }
   };
   // The query's own voxel first; a neighbour is skipped once it cannot hold anything
   // closer than the best so far.

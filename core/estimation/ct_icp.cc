@@ -1,5 +1,6 @@
 #include "core/estimation/ct_icp.h"
 
+#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/parallel_reduce.h>
@@ -45,6 +46,7 @@ struct GroupContext {
   const std::vector<Matrix6x12d>& dT_dx;
   const std::vector<Vector6d>& w;
   const std::vector<Matrix6x12d>& dw_dx;
+  size_t stride;  // coarse iterations use every stride-th time-sorted point
 };
 
 // Lower triangle of H += a u u^T and of H += a J^T J (3 x 12 J); Run mirrors it at the end.
@@ -78,12 +80,59 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
     MatrixL K = MatrixL::Zero();
     VectorL g = VectorL::Zero();
     size_t matched = 0;
-    const bool single = c.group_start[u + 1] - c.group_start[u] == 1;
+    // The group's first point on the stride grid.
+    const size_t j_begin = (c.group_start[u] + c.stride - 1) / c.stride * c.stride;
+    if (j_begin >= c.group_start[u + 1]) continue;
+    const bool single = j_begin + c.stride >= c.group_start[u + 1];
     MatrixLx12 D;
     D.template topRows<6>() = c.dT_dx[u];
     if constexpr (L == 12) D.template bottomRows<6>() = c.dw_dx[u];
-    for (size_t j = c.group_start[u]; j < c.group_start[u + 1]; ++j) {
+    // Point-to-plane without Doppler (lidar), W = s n n^T + f I and B = C [I, -q^]:
+    // B^T n = [m; q x m] with m = C^T n, and B^T B = [I, -q^; q^, |q|^2 I - q q^T], so the
+    // floor term only needs the weighted sums of 1, q and q q^T over the group.
+    double floor_w = 0.0;
+    Eigen::Vector3d floor_q = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d floor_qq = Eigen::Matrix3d::Zero();
+    const bool fast = L == 6 && c.p2plane && !single;
+    for (size_t j = j_begin; j < c.group_start[u + 1]; j += c.stride) {
       Eigen::Vector3d q = c.q_r[j];
+      if constexpr (L == 6) {
+        if (fast) {
+          const Eigen::Vector3d p = C_kr.lazyProduct(q) + T_kr.Translation();
+          const auto nn = c.map.Nearest(p.cast<float>(), max_pair);
+          if (nn.point == nullptr) continue;
+          const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+          const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
+          const double ne = nrm.dot(e);
+          if (std::abs(ne) > c.gates.max_planar_dist_m) continue;
+          const double s_n = static_cast<double>(nn.point->score);
+          const double e2 = s_n * ne * ne + c.config.info_floor * e.squaredNorm();
+          const double r = std::sqrt(e2);
+          const double weight = c.config.loss.Weight(r);
+          if (weight <= 0.0) continue;
+          acc->robust_cost += c.config.loss.Rho(r);
+          const Eigen::Vector3d m = C_kr.transpose().lazyProduct(nrm);
+          Vector6d un;
+          un.head<3>() = m;
+          un.tail<3>() = q.cross(m);
+          const Eigen::Vector3d ce = C_kr.transpose().lazyProduct(e);
+          const double a = weight * s_n;
+          const double f = weight * c.config.info_floor;
+          // Lower triangle of K += a un un^T; the floor block is added once per group.
+          for (int col = 0; col < 6; ++col) {
+            const double uc = a * un[col];
+            for (int row = col; row < 6; ++row) K(row, col) += un[row] * uc;
+          }
+          floor_w += f;
+          floor_q += f * q;
+          floor_qq.noalias() += (f * q).lazyProduct(q.transpose());
+          g.template head<3>() += (a * ne) * m + f * ce;
+          g.template tail<3>() += (a * ne) * un.template tail<3>() + f * q.cross(ce);
+          acc->ne.cost += 0.5 * weight * e2;
+          ++matched;
+          continue;
+        }
+      }
       Eigen::Matrix<double, 3, 6> ddq_dw;
       if constexpr (L == 12) {
         const DopplerCorrection dc = ComputeDopplerCorrection(c.q_s[j], c.Ad_sr, c.w[u], c.beta);
@@ -113,7 +162,7 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
       B.template middleCols<3>(3) = -C_kr * geometry::Hat(q);
       if constexpr (L == 12) B.template rightCols<6>() = -(C_kr * c.C_rs) * ddq_dw;
       if (single) {  // a lone point: mapping through D directly is cheaper
-        const Eigen::Matrix<double, 3, 12> J = B * D;
+        const Eigen::Matrix<double, 3, 12> J = B.lazyProduct(D);
         if (c.p2plane) {
           // W = s n n^T + floor I: a rank-1 and a scaled J^T J update.
           const Eigen::Vector3d nrm = nn.point->normal.cast<double>();
@@ -133,16 +182,26 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
         ++acc->matched;
         continue;
       }
-      const Eigen::Matrix<double, L, 3> BtW = weight * (B.transpose() * W);
-      K.noalias() += BtW * B;
-      g.noalias() += BtW * e;
+      const Eigen::Matrix<double, L, 3> BtW = weight * B.transpose().lazyProduct(W);
+      K.noalias() += BtW.lazyProduct(B);
+      g.noalias() += BtW.lazyProduct(e);
       acc->ne.cost += 0.5 * weight * e.dot(W * e);
       ++matched;
     }
     if (matched == 0) continue;
-    const Eigen::Matrix<double, 12, L> DtK = D.transpose() * K;
-    acc->ne.H.noalias() += DtK * D;
-    acc->ne.b.noalias() += D.transpose() * g;
+    if (fast) {
+      // floor block [wI, -v^; v^, tr(M) I - M] (lower triangle), then mirror K.
+      const Eigen::Matrix3d vh = geometry::Hat(floor_q);
+      K.template topLeftCorner<3, 3>().diagonal().array() += floor_w;
+      K.template bottomLeftCorner<3, 3>() += vh;
+      Eigen::Matrix3d rr = -floor_qq;
+      rr.diagonal().array() += floor_qq.trace();
+      K.template bottomRightCorner<3, 3>() += rr;
+      K = K.template selfadjointView<Eigen::Lower>();
+    }
+    const Eigen::Matrix<double, 12, L> DtK = D.transpose().lazyProduct(K);
+    acc->ne.H.noalias() += DtK.lazyProduct(D);
+    acc->ne.b.noalias() += D.transpose().lazyProduct(g);
     acc->ne.num_residuals += matched;
     acc->matched += matched;
   }
@@ -234,7 +293,7 @@ Status CtIcp::Prepare(const CtIcpProblem& pb) {
 
 CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
                                                 const TrajectoryState& latest,
-                                                const AssociationGates& g) {
+                                                const AssociationGates& g, int stride) {
   const bool p2plane = config_.residual == IcpResidual::kPointToPlane;
   const bool doppler = config_.doppler && config_.doppler_beta != 0.0;
   const Matrix6d Ad_sr = pb.T_rs.Inverse().Adjoint();
@@ -251,8 +310,10 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
 
   GroupContext ctx{config_, g,     *pb.map, C_rs,         Ad_sr, config_.doppler_beta,
                    p2plane, q_s_,  q_r_,    group_start_, T_kr_, dT_dx_,
-                   w_,      dw_dx_};
-  const Accumulator acc = tbb::parallel_reduce(
+                   w_,      dw_dx_, static_cast<size_t>(std::max(1, stride))};
+  // Deterministic: fixed chunks of 16 time groups summed in a fixed tree, so the result
+  // does not depend on thread scheduling.
+  const Accumulator acc = tbb::parallel_deterministic_reduce(
       tbb::blocked_range<size_t>(0, num_times, 16), Accumulator{},
       [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
         if (doppler) {
@@ -296,7 +357,8 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
   for (int iter = 0; iter < config_.max_iterations; ++iter) {
     const AssociationGates& g =
         iter < config_.first_num_steps ? config_.initial_gates : config_.gates;
-    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g);
+    const int stride = iter < config_.coarse_num_steps ? config_.coarse_stride : 1;
+    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g, stride);
     result.num_matched = lin.num_matched;
     if (lin.num_matched < config_.min_matched_points)
       return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " + std::to_string(n) +
