@@ -52,6 +52,14 @@ std::string GraphText(const PoseGraph& graph) {
   s += "whiteout_map " + std::to_string(kFormatVersion) + "\n";
   s += "vertices " + std::to_string(graph.num_vertices()) + "\n";
   s += "edges " + std::to_string(graph.num_edges()) + "\n";
+  if (graph.sensor()) {
+    s += "sensor " + graph.sensor()->name;
+    const Eigen::Matrix4d T = graph.sensor()->T_robot_sensor.Matrix();
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 4; ++c) s += " " + internal::Exact(T(r, c));
+    }
+    s += "\n";
+  }
   for (const Vertex& v : graph.vertices()) {
     s += "vertex " + std::to_string(v.id) + " " + std::to_string(v.run) + " " +
          std::to_string(v.timestamp_us) + " " + std::to_string(v.submap.points.size()) + "\n";
@@ -160,7 +168,24 @@ Result<PoseGraph> ParseGraph(const std::string& text, const std::string& file,
   if (Status s = p.Number(lines[1], 1, "vertex count", &num_vertices); !s) return s.error();
   if (Status s = p.Keyword(lines[2], "edges", 2); !s) return s.error();
   if (Status s = p.Number(lines[2], 1, "edge count", &num_edges); !s) return s.error();
-  const uint64_t body = lines.size() - 3;
+  std::optional<MapSensor> sensor;
+  size_t first_body = 3;
+  if (lines.size() > 3 && !lines[3].tokens.empty() && lines[3].tokens[0] == "sensor") {
+    const Line& line = lines[3];
+    if (Status s = p.Keyword(line, "sensor", 14); !s) return s.error();
+    Eigen::Matrix4d T = Eigen::Matrix4d::Identity();
+    for (int k = 0; k < 12; ++k) {
+      if (Status s = p.Number(line, 2 + k, "sensor transform entry", &T(k / 4, k % 4)); !s) {
+        return s.error();
+      }
+    }
+    const Eigen::Matrix3d C = T.topLeftCorner<3, 3>();
+    if ((C.transpose() * C - Eigen::Matrix3d::Identity()).norm() > 1e-6 || C.determinant() <= 0.0)
+      return p.Fail(line, "sensor rotation block is not a rotation");
+    sensor = MapSensor{line.tokens[1], geometry::SE3::FromMatrix(T)};
+    first_body = 4;
+  }
+  const uint64_t body = lines.size() - first_body;
   if (num_vertices > body || num_edges > body || body != num_vertices + num_edges) {
     return Error{file + ": header declares " + std::to_string(num_vertices) + " vertices and " +
                  std::to_string(num_edges) + " edges, the file has " + std::to_string(body) +
@@ -168,9 +193,10 @@ Result<PoseGraph> ParseGraph(const std::string& text, const std::string& file,
   }
 
   PoseGraph graph;
+  if (sensor) graph.SetSensor(*sensor);
   num_points->clear();
   for (uint64_t i = 0; i < num_vertices; ++i) {
-    const Line& line = lines[3 + i];
+    const Line& line = lines[first_body + i];
     if (Status s = p.Keyword(line, "vertex", 5); !s) return s.error();
     VertexId id = 0;
     RunId run = 0;
@@ -188,7 +214,7 @@ Result<PoseGraph> ParseGraph(const std::string& text, const std::string& file,
     num_points->push_back(points);
   }
   for (uint64_t i = 0; i < num_edges; ++i) {
-    const Line& line = lines[3 + num_vertices + i];
+    const Line& line = lines[first_body + num_vertices + i];
     if (Status s = p.Keyword(line, "edge", kEdgeTokens); !s) return s.error();
     Edge e;
     if (Status s = p.Number(line, 1, "from id", &e.from); !s) return s.error();

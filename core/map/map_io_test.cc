@@ -171,6 +171,26 @@ TEST_CASE("SaveMap / LoadMap round trip is exact and the graph file reads as tex
         ReadText(root / "map" / "submaps" / "4.bin"));
 }
 
+TEST_CASE("The map's sensor and its mounting round-trip; a bad sensor line is named") {
+  const fs::path root = FreshTestDir("map_sensor");
+  PoseGraph g = MakeGraph(5);
+  const geometry::SE3 T_robot_sensor(geometry::SO3::RotZ(0.7), Eigen::Vector3d(0.4, -0.1, 1.9));
+  g.SetSensor({"radar", T_robot_sensor});
+  REQUIRE(SaveMap(g, root / "map").ok());
+  auto loaded = LoadMap(root / "map");
+  REQUIRE_MESSAGE(loaded.ok(), loaded.error().message);
+  REQUIRE(loaded->sensor().has_value());
+  CHECK(loaded->sensor()->name == "radar");
+  CHECK((loaded->sensor()->T_robot_sensor.Matrix() - T_robot_sensor.Matrix()).norm() < 1e-12);
+  ExpectSameGraph(g, *loaded);
+  CHECK_FALSE(MakeGraph(5).sensor().has_value());
+
+  Edit(root / "map" / kGraphFileName, "sensor radar", "sensor radar 1");
+  const std::string error = LoadError(root / "map");
+  CHECK(error.find("graph.txt") != std::string::npos);
+  CHECK(error.find("sensor") != std::string::npos);
+}
+
 TEST_CASE("A submap built by SubmapAccumulator round-trips bit-exactly") {
   const fs::path root = FreshTestDir("map_accumulated");
   std::mt19937 rng(11);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "core/base/result.h"
@@ -49,8 +50,18 @@ struct Edge {
   UncertainTransform Transform() const { return {T_to_from, covariance}; }
 };
 
+// What built the map: its sensor ("lidar", "radar") and where it sits on the robot (vertex
+// frames are robot frames), so that results can be given in the map sensor's frame.
+struct MapSensor {
+  std::string name;
+  geometry::SE3 T_robot_sensor;
+};
+
 class PoseGraph {
  public:
+  void SetSensor(MapSensor sensor) { sensor_ = std::move(sensor); }
+  const std::optional<MapSensor>& sensor() const { return sensor_; }
+
   // Ids are dense and assigned in order (0, 1, 2, ...). The submap is re-stamped to
   // timestamp_us, its points' dt_s shifted to match (rounded to float32, as on disk).
   VertexId AddVertex(RunId run, int64_t timestamp_us, cloud::PointCloud submap = {});
@@ -99,6 +110,7 @@ class PoseGraph {
   std::vector<Vertex> vertices_;
   std::vector<Edge> edges_;
   std::vector<std::vector<size_t>> adjacency_;
+  std::optional<MapSensor> sensor_;
 };
 
 }  // namespace whiteout::map

@@ -1,5 +1,7 @@
 #include "sim/route/route.h"
 
+#include <optional>
+
 #include <algorithm>
 #include <cmath>
 #include <ctime>
@@ -306,6 +308,71 @@ Result<Route> CropRoute(const Route& route, double start_m, double length_m) {
     f1 = std::max(f1, v->back());
   }
   out.centerline_enu = Centerline(route.trajectory, f0 - 2 * kRadarSweepUs, f1 + 2 * kRadarSweepUs);
+  return out;
+}
+
+namespace {
+
+// Horizontal distance from p to the polyline and the arc length of its closest point;
+// nullopt where that point is the polyline's start or end reached from beyond it.
+std::optional<std::pair<double, double>> ProjectOntoPath(const std::vector<Eigen::Vector3d>& path,
+                                                         const Eigen::Vector3d& p) {
+  double best_d = INFINITY, best_s = 0.0, s0 = 0.0;
+  bool best_outside = true;
+  for (size_t i = 0; i + 1 < path.size(); ++i) {
+    const Eigen::Vector2d a = path[i].head<2>(), ab = path[i + 1].head<2>() - a;
+    const double len = ab.norm();
+    if (len > 1e-9) {
+      const double f = (p.head<2>() - a).dot(ab) / (len * len);
+      const double fc = std::clamp(f, 0.0, 1.0);
+      const double d = (a + fc * ab - p.head<2>()).norm();
+      if (d < best_d) {
+        best_d = d;
+        best_s = s0 + fc * len;
+        best_outside = (i == 0 && f < 0.0) || (i + 2 == path.size() && f > 1.0);
+      }
+    }
+    s0 += len;
+  }
+  if (best_outside) return std::nullopt;
+  return std::make_pair(best_d, best_s);
+}
+
+}  // namespace
+
+Result<Route> CropRouteAlong(const Route& route, const std::vector<Eigen::Vector3d>& path_enu,
+                             double max_offset_m) {
+  if (path_enu.size() < 2) return Error{"route " + route.name + ": the path to follow has < 2 points"};
+  if (!(max_offset_m > 0)) return Error{"route " + route.name + ": max_offset_m must be > 0"};
+  // Sample the drive every 0.1 s: the longest run of samples along the path sets the window.
+  struct Run { int64_t t0, t1; };
+  std::optional<Run> best, current;
+  const int64_t step_us = 100000;
+  for (int64_t t = route.trajectory.begin_us(); t <= route.trajectory.end_us(); t += step_us) {
+    const Eigen::Vector3d p = route.trajectory.LidarStateAt(t).T_enu_sensor.Translation();
+    const auto proj = ProjectOntoPath(path_enu, p);
+    if (proj && proj->first <= max_offset_m) {
+      if (!current) current = Run{t, t};
+      current->t1 = t;
+    } else if (current) {
+      if (!best || current->t1 - current->t0 > best->t1 - best->t0) best = current;
+      current.reset();
+    }
+  }
+  if (current && (!best || current->t1 - current->t0 > best->t1 - best->t0)) best = current;
+  if (!best) return Error{"route " + route.name + ": no part of the drive follows the path within " +
+                          std::to_string(max_offset_m) + " m"};
+  Route out = route;
+  auto keep = [&](const std::vector<int64_t>& in, std::vector<int64_t>* kept) {
+    kept->clear();
+    for (int64_t t : in)
+      if (t >= best->t0 && t <= best->t1) kept->push_back(t);
+  };
+  keep(route.lidar_times_us, &out.lidar_times_us);
+  keep(route.radar_times_us, &out.radar_times_us);
+  if (out.lidar_times_us.empty() && out.radar_times_us.empty())
+    return Error{"route " + route.name + ": no frame follows the path"};
+  out.centerline_enu = Centerline(route.trajectory, best->t0 - 2 * kRadarSweepUs, best->t1 + 2 * kRadarSweepUs);
   return out;
 }
 

@@ -57,6 +57,12 @@ Result<Route> MakeSyntheticRoute(const SyntheticRouteConfig& config);
 // of path (the centerline is cut to match); an error if none do.
 Result<Route> CropRoute(const Route& route, double start_m, double length_m);
 
+// The frames of `route` (a repeat drive) whose vehicle position projects inside `path_enu`
+// (another drive's centerline, the teach) within max_offset_m of it, horizontally; of
+// several such passes, the longest. An error if no frame does.
+Result<Route> CropRouteAlong(const Route& route, const std::vector<Eigen::Vector3d>& path_enu,
+                             double max_offset_m);
+
 // The real Boreas extrinsics from a folder with T_applanix_lidar.txt and T_radar_lidar.txt.
 Result<boreas::Calibration> LoadBoreasCalibration(const std::filesystem::path& calib_folder);
 

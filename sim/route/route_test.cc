@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "sensors/boreas/pose_csv.h"
@@ -139,6 +140,52 @@ TEST_CASE("a synthetic route follows its waypoints with the lateral offset and s
   CHECK((p1 - p0).norm() == doctest::Approx(30.0).epsilon(0.1));
   CHECK(crop->radar_times_us.size() < route->radar_times_us.size());
   CHECK_FALSE(CropRoute(*route, 1e5, 10).ok());
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("a second drive cropped along the first one's window follows it from its start") {
+  auto teach = LoadBoreasRoute(kDrive(), kCalib(), 1000.0, 200.0);
+  REQUIRE_MESSAGE(teach.ok(), teach.error().message);
+  auto whole = LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-09-02-11-42"), kCalib(), 0.0, 1e6);
+  REQUIRE_MESSAGE(whole.ok(), whole.error().message);
+  auto repeat = CropRouteAlong(*whole, teach->centerline_enu, 5.0);
+  REQUIRE_MESSAGE(repeat.ok(), repeat.error().message);
+  REQUIRE(repeat->lidar_times_us.size() > 20);
+  const auto& path = teach->centerline_enu;
+  double path_len = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) path_len += (path[i] - path[i - 1]).head<2>().norm();
+  double max_offset = 0.0, driven = 0.0;
+  Eigen::Vector3d prev = Eigen::Vector3d::Zero();
+  for (size_t i = 0; i < repeat->lidar_times_us.size(); ++i) {
+    const Eigen::Vector3d p =
+        repeat->trajectory.LidarStateAt(repeat->lidar_times_us[i]).T_enu_sensor.Translation();
+    double d = INFINITY;
+    for (size_t k = 0; k + 1 < path.size(); ++k) {
+      const Eigen::Vector2d a = path[k].head<2>(), ab = path[k + 1].head<2>() - a;
+      const double f = std::clamp((p.head<2>() - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (a + f * ab - p.head<2>()).norm());
+    }
+    max_offset = std::max(max_offset, d);
+    if (i > 0) driven += (p - prev).head<2>().norm();
+    prev = p;
+  }
+  CHECK(max_offset <= 5.0);
+  // The same stretch of road: its start within a frame's travel of the teach start.
+  const Eigen::Vector3d first =
+      repeat->trajectory.LidarStateAt(repeat->lidar_times_us.front()).T_enu_sensor.Translation();
+  CHECK((first - path.front()).head<2>().norm() < 3.0);
+  CHECK(driven == doctest::Approx(path_len).epsilon(0.05));
+
+  std::vector<Eigen::Vector3d> far = path;
+  for (auto& p : far) p.x() += 500.0;
+  auto none = CropRouteAlong(*whole, far, 5.0);
+  REQUIRE_FALSE(none.ok());
+  CHECK(none.error().message.find("boreas-2021-09-02-11-42") != std::string::npos);
 }
 
 }  // namespace

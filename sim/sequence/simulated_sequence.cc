@@ -28,8 +28,11 @@ Result<std::unique_ptr<SimulatedSequence>> SimulatedSequence::Create(
   const Route& r = seq->route_;
 
   WorldConfig wc;
-  wc.centerline_enu = r.centerline_enu;
-  wc.origin_enu = r.centerline_enu.front();
+  wc.centerline_enu =
+      options.world_centerline_enu.empty() ? r.centerline_enu : options.world_centerline_enu;
+  if (wc.centerline_enu.size() < 2)
+    return Error{"simulated sequence " + r.name + ": the world's centerline has < 2 points"};
+  wc.origin_enu = wc.centerline_enu.front();
   wc.seed = options.world_seed;
   wc.season = options.season;
   wc.change_seed = options.change_seed;

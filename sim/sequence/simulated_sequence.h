@@ -35,6 +35,9 @@ struct SimulationOptions {
   // Ablations: false renders every azimuth / firing from the frame-stamp pose (no motion
   // distortion); Doppler is switched off with radar.doppler_beta_s = 0.
   bool motion_distortion = true;
+  // The streets to render: empty builds the world along the route's own centerline; a
+  // repeat drive passes the teach drive's, so that both drive through the same world.
+  std::vector<Eigen::Vector3d> world_centerline_enu;
 };
 
 class SimulatedSequence final : public sensors::Sequence {
