@@ -16,3 +16,24 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# Teach on a simulated window of the real 2021-08-05 drive, repeat along it on the real
+# 2021-09-02 drive in the same simulated world: lidar-to-lidar, radar-to-radar and
+# radar-to-lidar localization scored with the Boreas localization metric.
+cc_test(
+    name = "teach_repeat_test",
+    size = "large",
+    srcs = ["teach_repeat_test.cc"],
+    deps = [
+        "//apps/runner:repeat_runner",
+        "//apps/runner:teach_runner",
+        "//core/map",
+        "//eval:localization_metric",
+        "//sim/route",
+        "//sim/sequence",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)

@@ -35,6 +35,7 @@ cc_library(
     deps = [
         ":config_yaml",
         "//core/base:result",
+        "//core/cloud:point_cloud",
         "//core/cloud:voxel_hash_map",
         "//core/estimation:ct_icp",
         "//core/geometry",
@@ -57,5 +58,42 @@ cc_library(
         "//eval:odometry_benchmark",
         "//eval:odometry_ground_truth",
         "//sensors/sequence",
+    ],
+)
+
+# Teach: odometry building the topometric map (vertices every 10 m / 30 deg, submaps).
+cc_library(
+    name = "teach_runner",
+    srcs = ["teach_runner.cc"],
+    hdrs = ["teach_runner.h"],
+    deps = [
+        ":odometry_runner",
+        "//core/map",
+        "//sensors/sequence",
+    ],
+)
+
+# Repeat: odometry plus localization against the closest map vertex (three pipelines).
+cc_library(
+    name = "repeat_runner",
+    srcs = ["repeat_runner.cc"],
+    hdrs = ["repeat_runner.h"],
+    deps = [
+        ":odometry_runner",
+        ":teach_runner",
+        "//core/cloud:voxel_hash_map",
+        "//core/estimation:icp",
+        "//core/map",
+        "//eval:localization_file",
+        "//sensors/sequence",
+    ],
+)
+
+cc_test(
+    name = "repeat_runner_test",
+    srcs = ["repeat_runner_test.cc"],
+    deps = [
+        ":repeat_runner",
+        "//third_party:doctest_main",
     ],
 )

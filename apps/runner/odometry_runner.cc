@@ -99,7 +99,8 @@ Result<SE3> RobotFromSensor(const sensors::Sequence& seq, sensors::Sensor sensor
 
 Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConfig& config,
                                 size_t first, size_t count,
-                                const std::function<void(const OdometryProgress&)>& progress) {
+                                const std::function<void(const OdometryProgress&)>& progress,
+                                const OdometryObserver& observer) {
   const Status valid = ValidateOdometryConfig(config);
   if (!valid.ok()) return valid.error();
   const auto stamps = seq.FrameTimes(config.sensor);
@@ -160,6 +161,10 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
       AddToMap(RigidlyTransformed(first_scan, run.T_rs), &boot_map);
       frame.T_r0 = SE3();
       run.frames.push_back(frame);
+      if (observer) {
+        if (Status st = observer(frame, RigidlyTransformed(first_scan, run.T_rs)); !st.ok())
+          return st.error();
+      }
       if (progress) progress({i - first + 1, end - first});
       continue;
     }
@@ -230,6 +235,11 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
     frame.T_r0 = current.T_rk;
     frame.twist = estimation::RobotTwistFromVarpi(current.w);
     run.frames.push_back(frame);
+    if (observer) {
+      const cloud::PointCloud scan_r = estimation::UndistortToRobotFrame(
+          *scan, run.T_rs, estimation::WnoaInterpolator(previous, current), beta);
+      if (Status st = observer(frame, scan_r); !st.ok()) return st.error();
+    }
 
     t0 = std::chrono::steady_clock::now();
     const SE3 T_last_current = last_inserted.T_rk * current.T_rk.Inverse();

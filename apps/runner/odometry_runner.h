@@ -13,6 +13,7 @@
 
 #include "apps/runner/odometry_config.h"
 #include "core/base/result.h"
+#include "core/cloud/point_cloud.h"
 #include "core/geometry/se3.h"
 #include "eval/stamped_pose.h"
 #include "sensors/sequence/sequence.h"
@@ -46,11 +47,17 @@ struct OdometryProgress {
   size_t done = 0, total = 0;
 };
 
+// Called after each frame with its estimate and its features motion-compensated into the
+// robot frame at the frame's stamp (teach and repeat build on it); an error stops the run.
+using OdometryObserver =
+    std::function<Status(const OdometryFrame& frame, const cloud::PointCloud& scan_r)>;
+
 // Runs frames [first, first + count) of the sequence's sensor (count 0: to the end).
 // An Error names the frame that could not be read; ICP failures are counted, not fatal.
 Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConfig& config,
                                 size_t first = 0, size_t count = 0,
-                                const std::function<void(const OdometryProgress&)>& progress = {});
+                                const std::function<void(const OdometryProgress&)>& progress = {},
+                                const OdometryObserver& observer = {});
 
 // The devkit's prediction convention: T_vi for SE(3) lidar (v = applanix frame) and
 // T_radar_i for SE(2) radar (as the 2D ground truth, which is the inverted radar poses).

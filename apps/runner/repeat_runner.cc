@@ -1,0 +1,238 @@
+#include "apps/runner/repeat_runner.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <deque>
+#include <memory>
+#include <string>
+#include <utility>
+
+#include "apps/runner/teach_runner.h"
+#include "core/cloud/voxel_hash_map.h"
+#include "core/map/uncertain_transform.h"
+
+namespace whiteout::runner {
+
+using geometry::Matrix6d;
+using geometry::SE3;
+
+LocalizationConfig LocalizationConfig::LidarToLidar() {
+  LocalizationConfig c;
+  c.icp.residual = estimation::IcpResidual::kPointToPlane;
+  c.icp.gates = {1.0, 0.3};
+  c.icp.initial_gates = {1.0, 0.3};
+  c.map_voxel_size_m = 1.0;
+  c.initial_gates = {3.0, 1.0};
+  return c;
+}
+
+LocalizationConfig LocalizationConfig::RadarToRadar() {
+  LocalizationConfig c;
+  c.icp.residual = estimation::IcpResidual::kPointToPoint;
+  c.icp.planar_motion = true;
+  c.icp.loss = estimation::RobustLoss::Cauchy(0.5);
+  c.icp.gates = {2.0, 2.0};
+  c.icp.initial_gates = {2.0, 2.0};
+  c.icp.convergence = {0.001, 0.01, 5};  // as radar odometry: Cauchy steps shrink early
+  c.map_voxel_size_m = 2.0;
+  c.initial_gates = {5.0, 5.0};
+  return c;
+}
+
+LocalizationConfig LocalizationConfig::RadarToLidar() {
+  LocalizationConfig c = RadarToRadar();
+  c.icp.residual = estimation::IcpResidual::kPointToPlane;
+  c.icp.gates = {2.0, 1.0};
+  c.icp.initial_gates = {2.0, 1.0};
+  c.initial_gates = {5.0, 2.0};
+  return c;
+}
+
+Result<RepeatConfig> RepeatConfig::For(sensors::Sensor live, const std::string& map_sensor) {
+  RepeatConfig c;
+  const bool lidar = live == sensors::Sensor::kLidar;
+  c.odometry = lidar ? OdometryConfig::Lidar() : OdometryConfig::Radar();
+  if (lidar && map_sensor == "lidar") {
+    c.localization = LocalizationConfig::LidarToLidar();
+  } else if (!lidar && map_sensor == "radar") {
+    c.localization = LocalizationConfig::RadarToRadar();
+  } else if (!lidar && map_sensor == "lidar") {
+    c.localization = LocalizationConfig::RadarToLidar();
+  } else {
+    return Error{"repeat: no pipeline localizes " + std::string(lidar ? "lidar" : "radar") +
+                 " against a " + map_sensor + " map (lidar-to-lidar, radar-to-radar, "
+                 "radar-to-lidar)"};
+  }
+  return c;
+}
+
+cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap_r,
+                                      const SE3& T_robot_radar, double max_elevation_rad,
+                                      double max_normal_z) {
+  cloud::PointCloud out;
+  out.stamp_us = lidar_submap_r.stamp_us;
+  const SE3 T_radar_robot = T_robot_radar.Inverse();
+  const Eigen::Matrix3d C_rs = T_robot_radar.Rotation().Matrix();
+  const Eigen::Matrix3d C_sr = C_rs.transpose();
+  for (const cloud::CloudPoint& p : lidar_submap_r.points) {
+    Eigen::Vector3d q = T_radar_robot * p.position.cast<double>();
+    Eigen::Vector3d n = C_sr * p.normal.cast<double>();
+    const double range_xy = std::hypot(q.x(), q.y());
+    if (range_xy < 1e-3 || std::abs(std::atan2(q.z(), range_xy)) >= max_elevation_rad) continue;
+    if (std::abs(n.z()) >= max_normal_z) continue;
+    q.z() = 0.0;
+    n.z() = 0.0;
+    if (n.norm() < 1e-6) continue;
+    n.normalize();
+    cloud::CloudPoint f = p;
+    f.position = (T_robot_radar * q).cast<float>();
+    f.normal = (C_rs * n).cast<float>();
+    out.points.push_back(f);
+  }
+  return out;
+}
+
+namespace {
+
+// Search grids of the submaps in use, built on first use (the live drive moves along the
+// chain, so a handful suffices).
+class SubmapGrids {
+ public:
+  SubmapGrids(const map::PoseGraph& graph, const LocalizationConfig& config, double voxel_m,
+              bool flatten, const SE3& T_robot_radar)
+      : graph_(graph),
+        config_(config),
+        voxel_m_(voxel_m),
+        flatten_(flatten),
+        T_robot_radar_(T_robot_radar) {}
+
+  const cloud::VoxelHashMap& For(map::VertexId m) {
+    for (const auto& [id, grid] : grids_)
+      if (id == m) return *grid;
+    if (grids_.size() >= 4) grids_.pop_front();
+    auto grid = std::make_unique<cloud::VoxelHashMap>(
+        cloud::VoxelHashMapConfig{voxel_m_, kMaxPointsPerCell, 0.0});
+    const cloud::PointCloud& submap = graph_.vertex(m).submap;
+    const cloud::PointCloud flat =
+        flatten_ ? FlattenToRadarPlane(submap, T_robot_radar_, config_.max_elevation_rad,
+                                       config_.max_normal_z)
+                 : cloud::PointCloud{};
+    for (const cloud::CloudPoint& p : flatten_ ? flat.points : submap.points) {
+      cloud::MapPoint mp;
+      mp.position = p.position;
+      mp.normal = p.normal;
+      mp.score = flatten_ ? 1.0f : p.score;
+      grid->Add(mp);
+    }
+    grids_.emplace_back(m, std::move(grid));
+    return *grids_.back().second;
+  }
+
+ private:
+  const map::PoseGraph& graph_;
+  // Lidar submaps hold a point every 0.3 m: a 3 m cell of a facade holds ~100.
+  static constexpr int kMaxPointsPerCell = 256;
+  const LocalizationConfig& config_;
+  double voxel_m_;
+  bool flatten_;
+  SE3 T_robot_radar_;
+  std::deque<std::pair<map::VertexId, std::unique_ptr<cloud::VoxelHashMap>>> grids_;
+};
+
+Matrix6d Symmetric(const Matrix6d& m) { return 0.5 * (m + m.transpose()); }
+
+}  // namespace
+
+Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGraph& map,
+                               const RepeatConfig& config,
+                               const std::function<void(const OdometryProgress&)>& progress) {
+  if (!map.sensor()) return Error{"repeat: the map does not say which sensor built it"};
+  const std::vector<map::VertexId> teach = map.RunVertices(map::kTeachRun);
+  if (teach.empty()) return Error{"repeat: the map has no teach vertices"};
+  const bool live_lidar = config.odometry.sensor == sensors::Sensor::kLidar;
+  const std::string& map_sensor = map.sensor()->name;
+  if (live_lidar && map_sensor != "lidar")
+    return Error{"repeat: lidar scans cannot be localized against a " + map_sensor + " map"};
+  const bool flatten = !live_lidar && map_sensor == "lidar";
+  auto T_rs_live = RobotFromSensor(seq, config.odometry.sensor);
+  if (!T_rs_live.ok()) return T_rs_live.error();
+  const SE3 T_s1_r = map.sensor()->T_robot_sensor.Inverse();
+  const LocalizationConfig& lc = config.localization;
+  SubmapGrids grids(map, lc, lc.map_voxel_size_m, flatten, *T_rs_live);
+  SubmapGrids wide_grids(map, lc, std::max(lc.map_voxel_size_m, lc.initial_gates.max_pairing_dist_m),
+                         flatten, *T_rs_live);
+  estimation::IcpConfig wide_icp = lc.icp;
+  wide_icp.initial_gates = lc.initial_gates;
+  wide_icp.first_num_steps = std::max(wide_icp.first_num_steps, 10);
+  // Far from the answer, Cauchy's k = 0.5 m would ignore the very pairs that pull it in.
+  if (wide_icp.loss.kind == estimation::LossKind::kCauchy)
+    wide_icp.loss = estimation::RobustLoss::Huber(lc.initial_gates.max_pairing_dist_m / 2);
+  bool localized_once = false;
+
+  RepeatResult out;
+  map::VertexId m_prime = teach.front();
+  Matrix6d initial = Matrix6d::Zero();
+  initial.diagonal().head<3>().setConstant(lc.initial_sigma_m * lc.initial_sigma_m);
+  initial.diagonal().tail<3>().setConstant(lc.initial_sigma_rad * lc.initial_sigma_rad);
+  map::UncertainTransform T_rprime_mprime{SE3(), initial};  // last localized frame r'
+  map::UncertainTransform T_r_rprime{SE3(), Matrix6d::Zero()};
+  SE3 T_rprime0, T_prev0;
+  bool first = true;
+  std::vector<Eigen::Vector3d> source;
+
+  auto observer = [&](const OdometryFrame& f, const cloud::PointCloud& scan_r) -> Status {
+    if (first) {
+      T_rprime0 = f.T_r0;
+      first = false;
+    } else {
+      T_r_rprime = map::Compose({f.T_r0 * T_prev0.Inverse(), FrameIncrementCovariance(f)},
+                                T_r_rprime);
+      T_r_rprime.T = f.T_r0 * T_rprime0.Inverse();
+    }
+    T_prev0 = f.T_r0;
+    ++out.num_frames;
+    const auto t0 = std::chrono::steady_clock::now();
+    auto prior = map::FindClosestMapVertex(map, m_prime, map::Compose(T_r_rprime, T_rprime_mprime),
+                                           lc.prior);
+    if (!prior.ok()) return Error{seq.Name() + ": localization prior: " + prior.error().message};
+    const cloud::VoxelHashMap& target =
+        localized_once ? grids.For(prior->m) : wide_grids.For(prior->m);
+    source.clear();
+    for (const cloud::CloudPoint& p : scan_r.points) source.push_back(p.position.cast<double>());
+    const map::UncertainTransform T_mr_check = map::Invert(prior->T_rm_check);
+    estimation::PosePrior pose_prior{T_mr_check.T,
+                                     Symmetric(T_mr_check.covariance) + 1e-9 * Matrix6d::Identity()};
+    auto solved = target.empty() || source.empty()
+                      ? Result<estimation::IcpResult>(Error{"empty submap or scan"})
+                      : estimation::RunIcp(localized_once ? lc.icp : wide_icp, source, target,
+                                           T_mr_check.T, &pose_prior);
+    if (!localized_once && solved.ok()) {
+      // Then the regular gates and loss from there, on the regular grid.
+      solved = estimation::RunIcp(lc.icp, source, grids.For(prior->m), solved->T_ts, &pose_prior);
+    }
+    out.seconds_localization +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (!solved.ok() || solved->matched_fraction < lc.min_matched_fraction) return Ok{};
+    const map::UncertainTransform T_rm = map::Invert({solved->T_ts, Symmetric(solved->covariance)});
+    localized_once = true;
+    m_prime = prior->m;
+    T_rprime_mprime = T_rm;
+    T_rprime0 = f.T_r0;
+    T_r_rprime = {SE3(), Matrix6d::Zero()};
+    eval::LocalizationEstimate e;
+    e.t_test_us = f.stamp_us;
+    e.t_ref_us = map.vertex(prior->m).timestamp_us;
+    e.T_s1_s2 = T_s1_r * solved->T_ts * (*T_rs_live);
+    out.estimates.push_back(e);
+    ++out.num_localized;
+    return Ok{};
+  };
+
+  auto run = RunOdometry(seq, config.odometry, 0, 0, progress, observer);
+  if (!run.ok()) return run.error();
+  out.odometry = std::move(*run);
+  return out;
+}
+
+}  // namespace whiteout::runner

@@ -1,0 +1,40 @@
+// Teach (paper, Sec. III-A): odometry over the teach sequence builds the topometric map.
+// A vertex is added when the robot has moved 10 m or turned 30 deg from the latest one;
+// the edge between them is the odometry T_{k+1,k} with its covariance compounded frame by
+// frame, and each vertex keeps the last 3 motion-compensated scans in its frame.
+#pragma once
+
+#include <functional>
+
+#include "apps/runner/odometry_config.h"
+#include "apps/runner/odometry_runner.h"
+#include "core/base/result.h"
+#include "core/map/pose_graph.h"
+#include "core/map/submap.h"
+#include "core/map/vertex_policy.h"
+#include "sensors/sequence/sequence.h"
+
+namespace whiteout::runner {
+
+struct TeachConfig {
+  OdometryConfig odometry;
+  map::VertexPolicyConfig vertex;
+  map::SubmapConfig submap;
+
+  static TeachConfig Lidar();
+  static TeachConfig Radar();  // radar submaps at the radar map's 1 m density
+};
+
+struct TeachResult {
+  map::PoseGraph graph;  // run map::kTeachRun, sensor and mounting set
+  OdometryRun odometry;
+};
+
+Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachConfig& config,
+                             const std::function<void(const OdometryProgress&)>& progress = {});
+
+// The per-frame covariance CT-ICP reports for a frame (that of T_{i,i-1} given the locked
+// previous state), or a wide one where the frame was not registered.
+geometry::Matrix6d FrameIncrementCovariance(const OdometryFrame& frame);
+
+}  // namespace whiteout::runner

@@ -1,0 +1,132 @@
+#include <doctest/doctest.h>
+#include <fmt/core.h>
+
+#include "apps/runner/repeat_runner.h"
+#include "apps/runner/teach_runner.h"
+#include "core/map/map_io.h"
+#include "eval/localization_metric.h"
+#include "sim/route/route.h"
+#include "sim/sequence/simulated_sequence.h"
+#include "tests/support/shared_data.h"
+#include "tests/support/test_dir.h"
+
+namespace whiteout {
+namespace {
+
+using geometry::SE3;
+using sensors::Sensor;
+using testing::SharedDataPath;
+
+struct Drives {
+  std::unique_ptr<sim::SimulatedSequence> teach, repeat;
+};
+
+// 150 m of the 2021-08-05 drive from 1000 m; the 2021-09-02 drive where it follows it.
+Drives MakeDrives() {
+  auto teach = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
+                                    SharedDataPath("boreas-calib"), 1000.0, 150.0);
+  REQUIRE_MESSAGE(teach.ok(), teach.error().message);
+  auto second = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-09-02-11-42"),
+                                     SharedDataPath("boreas-calib"), 0.0, 1e6);
+  REQUIRE_MESSAGE(second.ok(), second.error().message);
+  // Along the teach's own frames, so that the repeat starts at its first vertex.
+  std::vector<Eigen::Vector3d> teach_path;
+  for (int64_t t : teach->lidar_times_us)
+    teach_path.push_back(teach->trajectory.LidarStateAt(t).T_enu_sensor.Translation());
+  auto repeat = sim::CropRouteAlong(*second, teach_path, 5.0);
+  REQUIRE_MESSAGE(repeat.ok(), repeat.error().message);
+  sim::SimulationOptions options;
+  options.world_centerline_enu = teach->centerline_enu;
+  auto t = sim::SimulatedSequence::Create(std::move(*teach), options);
+  REQUIRE_MESSAGE(t.ok(), t.error().message);
+  options.seed = 2;  // other sensor noise on the repeat
+  auto r = sim::SimulatedSequence::Create(std::move(*repeat), options);
+  REQUIRE_MESSAGE(r.ok(), r.error().message);
+  return {std::move(*t), std::move(*r)};
+}
+
+SE3 ApplanixFromSensor(const boreas::Calibration& calib, Sensor sensor) {
+  return sensor == Sensor::kLidar ? calib.T_applanix_lidar
+                                  : calib.T_applanix_lidar * calib.T_radar_lidar.Inverse();
+}
+
+eval::LocalizationResult Score(const Drives& d, const runner::RepeatResult& r, Sensor map_sensor,
+                               Sensor live_sensor) {
+  const bool se2 = map_sensor == Sensor::kRadar || live_sensor == Sensor::kRadar;
+  const auto gt_test = eval::LocalizationGroundTruth(d.repeat->GroundTruth(live_sensor), se2);
+  const auto gt_ref = eval::LocalizationGroundTruth(d.teach->GroundTruth(map_sensor), se2);
+  auto result = eval::EvaluateLocalizationSequence(
+      r.estimates, gt_test, gt_ref, ApplanixFromSensor(d.teach->Calibration(), map_sensor));
+  REQUIRE_MESSAGE(result.ok(), result.error().message);
+  if (std::getenv("TR_DEBUG")) {
+    for (size_t i = 0; i < r.estimates.size(); i += 10) {
+      const auto& e = r.estimates[i];
+      SE3 a, b;
+      for (auto& g : gt_test) if (g.t_us == e.t_test_us) b = g.T_enu_sensor;
+      for (auto& g : gt_ref) if (g.t_us == e.t_ref_us) a = g.T_enu_sensor;
+      const auto c = eval::LocalizationError(e.T_s1_s2, a.Inverse() * b, ApplanixFromSensor(d.teach->Calibration(), map_sensor));
+      const Eigen::Vector3d gt_t = (a.Inverse() * b).Translation(), pr_t = e.T_s1_s2.Translation();
+      fmt::print("  {} dt_ref {:.2f}s err x {:.3f} y {:.3f} yaw {:.3f} | gt {:.2f} {:.2f} pred {:.2f} {:.2f}\n", i, (e.t_test_us - e.t_ref_us) * 1e-6, c[0], c[1], c[5], gt_t.x(), gt_t.y(), pr_t.x(), pr_t.y());
+    }
+  }
+  return *result;
+}
+
+map::PoseGraph TeachAndReload(const sim::SimulatedSequence& seq, Sensor sensor,
+                              const std::string& name) {
+  auto teach = runner::RunTeach(
+      seq, sensor == Sensor::kLidar ? runner::TeachConfig::Lidar() : runner::TeachConfig::Radar());
+  REQUIRE_MESSAGE(teach.ok(), teach.error().message);
+  // 150 m at a vertex every 10 m.
+  CHECK(teach->graph.num_vertices() >= 14);
+  CHECK(teach->graph.num_vertices() <= 17);
+  CHECK(teach->graph.num_edges() == teach->graph.num_vertices() - 1);
+  const auto dir = testing::FreshTestDir(name) / "map";
+  REQUIRE(map::SaveMap(teach->graph, dir).ok());
+  auto loaded = map::LoadMap(dir);
+  REQUIRE_MESSAGE(loaded.ok(), loaded.error().message);
+  return std::move(*loaded);
+}
+
+void Report(const char* what, const runner::RepeatResult& r, const eval::LocalizationResult& s) {
+  fmt::print("{}: {} of {} frames localized; RMSE lateral {:.3f} m, longitudinal {:.3f} m, "
+             "heading {:.3f} deg\n",
+             what, r.num_localized, r.num_frames, s.rmse[0], s.rmse[1], s.rmse[5]);
+}
+
+TEST_CASE("teach and repeat: lidar-to-lidar, radar-to-radar and radar-to-lidar localize") {
+  const Drives d = MakeDrives();
+  const map::PoseGraph lidar_map = TeachAndReload(*d.teach, Sensor::kLidar, "lidar_map");
+  const map::PoseGraph radar_map = TeachAndReload(*d.teach, Sensor::kRadar, "radar_map");
+
+  struct Case {
+    const char* name;
+    const map::PoseGraph* map;
+    Sensor map_sensor, live;
+    double max_lateral_m, max_longitudinal_m, max_heading_deg;
+  };
+  const Case cases[] = {
+      {"lidar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kLidar, 0.1, 0.1, 0.1},
+      {"radar-to-radar", &radar_map, Sensor::kRadar, Sensor::kRadar, 0.3, 0.3, 0.5},
+      {"radar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kRadar, 0.3, 0.3, 0.5},
+  };
+  for (const Case& c : cases) {
+    CAPTURE(c.name);
+    auto config = runner::RepeatConfig::For(c.live, c.map->sensor()->name);
+    REQUIRE(config.ok());
+    auto r = runner::RunRepeat(*d.repeat, *c.map, *config);
+    REQUIRE_MESSAGE(r.ok(), r.error().message);
+    if (std::getenv("TR_DEBUG"))
+      for (size_t i = 0; i < r->odometry.frames.size(); i += 5)
+        fmt::print("  odo {} v {:.2f} reg {} it {}\n", i, r->odometry.frames[i].twist[0], r->odometry.frames[i].registered, r->odometry.frames[i].iterations);
+    const eval::LocalizationResult s = Score(d, *r, c.map_sensor, c.live);
+    Report(c.name, *r, s);
+    CHECK(r->num_localized >= 0.9 * r->num_frames);
+    CHECK(s.rmse[0] < c.max_lateral_m);
+    CHECK(s.rmse[1] < c.max_longitudinal_m);
+    CHECK(s.rmse[5] < c.max_heading_deg);
+  }
+}
+
+}  // namespace
+}  // namespace whiteout
