@@ -58,17 +58,6 @@ eval::LocalizationResult Score(const Drives& d, const runner::RepeatResult& r, S
   auto result = eval::EvaluateLocalizationSequence(
       r.estimates, gt_test, gt_ref, ApplanixFromSensor(d.teach->Calibration(), map_sensor));
   REQUIRE_MESSAGE(result.ok(), result.error().message);
-  if (std::getenv("TR_DEBUG")) {
-    for (size_t i = 0; i < r.estimates.size(); i += 10) {
-      const auto& e = r.estimates[i];
-      SE3 a, b;
-      for (auto& g : gt_test) if (g.t_us == e.t_test_us) b = g.T_enu_sensor;
-      for (auto& g : gt_ref) if (g.t_us == e.t_ref_us) a = g.T_enu_sensor;
-      const auto c = eval::LocalizationError(e.T_s1_s2, a.Inverse() * b, ApplanixFromSensor(d.teach->Calibration(), map_sensor));
-      const Eigen::Vector3d gt_t = (a.Inverse() * b).Translation(), pr_t = e.T_s1_s2.Translation();
-      fmt::print("  {} dt_ref {:.2f}s err x {:.3f} y {:.3f} yaw {:.3f} | gt {:.2f} {:.2f} pred {:.2f} {:.2f}\n", i, (e.t_test_us - e.t_ref_us) * 1e-6, c[0], c[1], c[5], gt_t.x(), gt_t.y(), pr_t.x(), pr_t.y());
-    }
-  }
   return *result;
 }
 
@@ -106,9 +95,12 @@ TEST_CASE("teach and repeat: lidar-to-lidar, radar-to-radar and radar-to-lidar l
     double max_lateral_m, max_longitudinal_m, max_heading_deg;
   };
   const Case cases[] = {
-      {"lidar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kLidar, 0.1, 0.1, 0.1},
-      {"radar-to-radar", &radar_map, Sensor::kRadar, Sensor::kRadar, 0.3, 0.3, 0.5},
-      {"radar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kRadar, 0.3, 0.3, 0.5},
+      // Measured 0.001 / 0.004 m / 0.003 deg; 0.067 / 0.107 / 0.129; 0.029 / 0.114 / 0.092
+      // (the paper, real data: 0.032 / 0.039 / 0.042; 0.060 / 0.074 / 0.237; 0.070 / 0.124 /
+      // 0.148).
+      {"lidar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kLidar, 0.03, 0.03, 0.03},
+      {"radar-to-radar", &radar_map, Sensor::kRadar, Sensor::kRadar, 0.15, 0.25, 0.3},
+      {"radar-to-lidar", &lidar_map, Sensor::kLidar, Sensor::kRadar, 0.1, 0.25, 0.25},
   };
   for (const Case& c : cases) {
     CAPTURE(c.name);
@@ -116,9 +108,6 @@ TEST_CASE("teach and repeat: lidar-to-lidar, radar-to-radar and radar-to-lidar l
     REQUIRE(config.ok());
     auto r = runner::RunRepeat(*d.repeat, *c.map, *config);
     REQUIRE_MESSAGE(r.ok(), r.error().message);
-    if (std::getenv("TR_DEBUG"))
-      for (size_t i = 0; i < r->odometry.frames.size(); i += 5)
-        fmt::print("  odo {} v {:.2f} reg {} it {}\n", i, r->odometry.frames[i].twist[0], r->odometry.frames[i].registered, r->odometry.frames[i].iterations);
     const eval::LocalizationResult s = Score(d, *r, c.map_sensor, c.live);
     Report(c.name, *r, s);
     CHECK(r->num_localized >= 0.9 * r->num_frames);

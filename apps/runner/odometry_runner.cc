@@ -21,6 +21,8 @@ using geometry::SE3;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 constexpr int kBootstrapMaxPasses = 10;
 constexpr double kBootstrapSettled_mps = 0.01;
+// Forward speeds the first registration also starts from, besides standing still.
+constexpr double kBootstrapSpeedGuesses[] = {5.0, 10.0, 15.0, 20.0};
 // Velocity dimensions whose Qc is below this fraction of the largest are ones the prior all
 // but freezes (radar: vertical, roll, pitch at 1e-4 vs 10 forward, 0.03 lateral, 0.01 yaw).
 constexpr double kFrozenQcRatio = 5e-4;
@@ -198,6 +200,30 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryConf
         if (pass > 0) rigid_problem.T_rs = SE3();  // already in the robot frame
         rigid_problem.initial = second;
         auto solved = bootstrap_icp.Run(rigid_problem);
+        if (pass == 0) {
+          // From a standing guess, repetitive streets (facades, pilasters, tree rows) can
+          // pull the first registration a period backwards (the 2021-09-02 drive entering
+          // the 2021-08-05 window at 13 m/s started at -7 m/s). Also start at forward
+          // speeds, and keep the solution most points agree with under the running gates.
+          size_t best_matched = 0;
+          if (solved.ok()) {
+            auto lin = bootstrap_icp.Linearize(rigid_problem, solved->state, config.ct_icp.gates);
+            if (lin.ok()) best_matched = lin->num_matched;
+          }
+          for (double speed_mps : kBootstrapSpeedGuesses) {
+            estimation::Vector6d twist = estimation::Vector6d::Zero();
+            twist[0] = speed_mps;
+            rigid_problem.initial.T_rk =
+                SE3::Exp(dt * estimation::VarpiFromRobotTwist(twist)) * previous.T_rk;
+            auto alt = bootstrap_icp.Run(rigid_problem);
+            if (!alt.ok()) continue;
+            auto lin = bootstrap_icp.Linearize(rigid_problem, alt->state, config.ct_icp.gates);
+            if (lin.ok() && lin->num_matched > best_matched) {
+              best_matched = lin->num_matched;
+              solved = std::move(alt);
+            }
+          }
+        }
         if (!solved.ok()) break;
         const Eigen::Matrix<double, 6, 1> w_old = second.w;
         second = solved->state;

@@ -46,6 +46,7 @@ LocalizationConfig LocalizationConfig::RadarToLidar() {
   c.icp.gates = {2.0, 1.0};
   c.icp.initial_gates = {2.0, 1.0};
   c.initial_gates = {5.0, 2.0};
+  c.min_matched_fraction = 0.2;  // the radar sees past and beyond what the lidar mapped
   return c;
 }
 
@@ -67,9 +68,11 @@ Result<RepeatConfig> RepeatConfig::For(sensors::Sensor live, const std::string& 
   return c;
 }
 
-cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap_r,
-                                      const SE3& T_robot_radar, double max_elevation_rad,
+cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap,
+                                      const SE3& T_vertex_radar, double max_elevation_rad,
                                       double max_normal_z) {
+  const SE3& T_robot_radar = T_vertex_radar;
+  const cloud::PointCloud& lidar_submap_r = lidar_submap;
   cloud::PointCloud out;
   out.stamp_us = lidar_submap_r.stamp_us;
   const SE3 T_radar_robot = T_robot_radar.Inverse();
@@ -99,13 +102,7 @@ namespace {
 // chain, so a handful suffices).
 class SubmapGrids {
  public:
-  SubmapGrids(const map::PoseGraph& graph, const LocalizationConfig& config, double voxel_m,
-              bool flatten, const SE3& T_robot_radar)
-      : graph_(graph),
-        config_(config),
-        voxel_m_(voxel_m),
-        flatten_(flatten),
-        T_robot_radar_(T_robot_radar) {}
+  SubmapGrids(const map::PoseGraph& graph, double voxel_m) : graph_(graph), voxel_m_(voxel_m) {}
 
   const cloud::VoxelHashMap& For(map::VertexId m) {
     for (const auto& [id, grid] : grids_)
@@ -113,30 +110,23 @@ class SubmapGrids {
     if (grids_.size() >= 4) grids_.pop_front();
     auto grid = std::make_unique<cloud::VoxelHashMap>(
         cloud::VoxelHashMapConfig{voxel_m_, kMaxPointsPerCell, 0.0});
-    const cloud::PointCloud& submap = graph_.vertex(m).submap;
-    const cloud::PointCloud flat =
-        flatten_ ? FlattenToRadarPlane(submap, T_robot_radar_, config_.max_elevation_rad,
-                                       config_.max_normal_z)
-                 : cloud::PointCloud{};
-    for (const cloud::CloudPoint& p : flatten_ ? flat.points : submap.points) {
+    for (const cloud::CloudPoint& p : graph_.vertex(m).submap.points) {
       cloud::MapPoint mp;
       mp.position = p.position;
       mp.normal = p.normal;
-      mp.score = flatten_ ? 1.0f : p.score;
+      mp.score = p.score;
       grid->Add(mp);
     }
     grids_.emplace_back(m, std::move(grid));
     return *grids_.back().second;
   }
 
- private:
-  const map::PoseGraph& graph_;
   // Lidar submaps hold a point every 0.3 m: a 3 m cell of a facade holds ~100.
   static constexpr int kMaxPointsPerCell = 256;
-  const LocalizationConfig& config_;
+
+ private:
+  const map::PoseGraph& graph_;
   double voxel_m_;
-  bool flatten_;
-  SE3 T_robot_radar_;
   std::deque<std::pair<map::VertexId, std::unique_ptr<cloud::VoxelHashMap>>> grids_;
 };
 
@@ -159,9 +149,8 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
   if (!T_rs_live.ok()) return T_rs_live.error();
   const SE3 T_s1_r = map.sensor()->T_robot_sensor.Inverse();
   const LocalizationConfig& lc = config.localization;
-  SubmapGrids grids(map, lc, lc.map_voxel_size_m, flatten, *T_rs_live);
-  SubmapGrids wide_grids(map, lc, std::max(lc.map_voxel_size_m, lc.initial_gates.max_pairing_dist_m),
-                         flatten, *T_rs_live);
+  SubmapGrids grids(map, lc.map_voxel_size_m);
+  SubmapGrids wide_grids(map, std::max(lc.map_voxel_size_m, lc.initial_gates.max_pairing_dist_m));
   estimation::IcpConfig wide_icp = lc.icp;
   wide_icp.initial_gates = lc.initial_gates;
   wide_icp.first_num_steps = std::max(wide_icp.first_num_steps, 10);
@@ -192,24 +181,60 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
     }
     T_prev0 = f.T_r0;
     ++out.num_frames;
+    // The first scan is not motion compensated (its motion is unknown until the second):
+    // the first localization waits for a compensated one.
+    if (!localized_once && !f.registered) return Ok{};
     const auto t0 = std::chrono::steady_clock::now();
     auto prior = map::FindClosestMapVertex(map, m_prime, map::Compose(T_r_rprime, T_rprime_mprime),
                                            lc.prior);
     if (!prior.ok()) return Error{seq.Name() + ": localization prior: " + prior.error().message};
-    const cloud::VoxelHashMap& target =
-        localized_once ? grids.For(prior->m) : wide_grids.For(prior->m);
+    const map::UncertainTransform T_mr_check = map::Invert(prior->T_rm_check);
+    // Radar-to-lidar: the lidar submap cut along the live radar's plane as the prior puts
+    // it in the vertex frame (on a grade the vertex's own radar plane is metres off).
+    std::unique_ptr<cloud::VoxelHashMap> flat_grid;
+    if (flatten) {
+      const double voxel_m = localized_once
+                                 ? lc.map_voxel_size_m
+                                 : std::max(lc.map_voxel_size_m, lc.initial_gates.max_pairing_dist_m);
+      flat_grid = std::make_unique<cloud::VoxelHashMap>(
+          cloud::VoxelHashMapConfig{voxel_m, SubmapGrids::kMaxPointsPerCell, 0.0});
+      const cloud::PointCloud flat =
+          FlattenToRadarPlane(map.vertex(prior->m).submap, T_mr_check.T * (*T_rs_live),
+                              lc.max_elevation_rad, lc.max_normal_z);
+      for (const cloud::CloudPoint& p : flat.points) {
+        cloud::MapPoint mp;
+        mp.position = p.position;
+        mp.normal = p.normal;
+        flat_grid->Add(mp);
+      }
+    }
+    const cloud::VoxelHashMap& target = flatten          ? *flat_grid
+                                        : localized_once ? grids.For(prior->m)
+                                                         : wide_grids.For(prior->m);
     source.clear();
     for (const cloud::CloudPoint& p : scan_r.points) source.push_back(p.position.cast<double>());
-    const map::UncertainTransform T_mr_check = map::Invert(prior->T_rm_check);
     estimation::PosePrior pose_prior{T_mr_check.T,
                                      Symmetric(T_mr_check.covariance) + 1e-9 * Matrix6d::Identity()};
-    auto solved = target.empty() || source.empty()
-                      ? Result<estimation::IcpResult>(Error{"empty submap or scan"})
-                      : estimation::RunIcp(localized_once ? lc.icp : wide_icp, source, target,
-                                           T_mr_check.T, &pose_prior);
-    if (!localized_once && solved.ok()) {
-      // Then the regular gates and loss from there, on the regular grid.
-      solved = estimation::RunIcp(lc.icp, source, grids.For(prior->m), solved->T_ts, &pose_prior);
+    Result<estimation::IcpResult> solved = Error{"empty submap or scan"};
+    if (!target.empty() && !source.empty()) {
+      if (localized_once) {
+        solved = estimation::RunIcp(lc.icp, source, target, T_mr_check.T, &pose_prior);
+      } else {
+        // Where along the road the drive starts is known only roughly, and point-to-plane
+        // ICP barely slides along facades: start from offsets along the robot's heading,
+        // each widely gated first and then regularly, and keep the one most points agree
+        // with.
+        const cloud::VoxelHashMap& regular = flatten ? target : grids.For(prior->m);
+        for (int k = -lc.initial_offsets; k <= lc.initial_offsets; ++k) {
+          const SE3 shift(geometry::SO3(), Eigen::Vector3d(k * lc.initial_offset_step_m, 0, 0));
+          auto wide = estimation::RunIcp(wide_icp, source, target, T_mr_check.T * shift,
+                                         &pose_prior);
+          if (!wide.ok()) continue;
+          auto fine = estimation::RunIcp(lc.icp, source, regular, wide->T_ts, &pose_prior);
+          if (fine.ok() && (!solved.ok() || fine->matched_fraction > solved->matched_fraction))
+            solved = std::move(fine);
+        }
+      }
     }
     out.seconds_localization +=
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

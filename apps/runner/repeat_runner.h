@@ -36,6 +36,8 @@ struct LocalizationConfig {
   double initial_sigma_m = 10.0;
   double initial_sigma_rad = 0.1;
   estimation::AssociationGates initial_gates{3.0, 1.0};
+  int initial_offsets = 3;             // starts at 0, +-1, ..., +-3 steps along the heading
+  double initial_offset_step_m = 1.0;
 
   static LocalizationConfig LidarToLidar();
   static LocalizationConfig RadarToRadar();
@@ -63,11 +65,12 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
                                const RepeatConfig& config,
                                const std::function<void(const OdometryProgress&)>& progress = {});
 
-// Radar-to-lidar: the lidar submap (robot frame) reduced to points within max_elevation_rad
-// of the radar plane whose normals are within max_normal_z of horizontal, moved into the
-// plane with normals renormalized in it (T_robot_radar: the live radar's mounting).
-cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap_r,
-                                      const geometry::SE3& T_robot_radar,
+// Radar-to-lidar: the lidar submap (vertex frame) reduced to points within
+// max_elevation_rad of the radar plane whose normals are within max_normal_z of
+// horizontal, moved into the plane with normals renormalized in it; T_vertex_radar is the
+// live radar's pose in the vertex frame (under the localization prior).
+cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap,
+                                      const geometry::SE3& T_vertex_radar,
                                       double max_elevation_rad, double max_normal_z);
 
 }  // namespace whiteout::runner
