@@ -10,6 +10,8 @@ int RunAblateCommand(int argc, char** argv);
 int RunEvalCommand(int argc, char** argv);
 int RunRegisterCommand(int argc, char** argv);
 int RunSimCommand(int argc, char** argv);
+int RunTeachCommand(int argc, char** argv);
+int RunRepeatCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
@@ -18,10 +20,9 @@ std::span<const Command> AllCommands() {
       {"register", "point-to-plane registration of two PLY clouds", RunRegisterCommand},
       {"ablate", "odometry drift on a simulated real-route window: weather, blockage, "
                  "Doppler and motion-compensation ablations", RunAblateCommand},
-      {"teach", "build a topometric map (lidar or radar) from a sequence", nullptr,
-       "the topometric map and pipeline (core/map, core/pipeline)"},
-      {"repeat", "localize a sequence against a taught map", nullptr,
-       "localization ICP and the pipeline (core/pipeline)"},
+      {"teach", "build a topometric map (lidar or radar) from a sequence", RunTeachCommand},
+      {"repeat", "localize a sequence against a taught map (lidar-to-lidar, radar-to-radar, "
+                 "radar-to-lidar)", RunRepeatCommand},
       {"eval", "Boreas odometry and localization metrics", RunEvalCommand},
   };
   return kCommands;

@@ -20,6 +20,9 @@ namespace whiteout::apps {
 
 namespace {
 
+// A repeat drive keeps the frames within this distance of the teach drive (a lane or two).
+constexpr double kFollowMaxOffsetM = 5.0;
+
 namespace fs = std::filesystem;
 
 // The synthetic route: about 1.1 km of streets with two right-angle turns and a bend.
@@ -71,6 +74,9 @@ int RunSimCommand(int argc, char** argv) {
       {"calib", true, false, "folder with T_applanix_lidar.txt and T_radar_lidar.txt"},
       {"sensors", true, false, "lidar,radar | lidar | radar (default lidar,radar)"},
       {"lateral-offset-m", true, false, "synthetic route only: drive this far right of the path"},
+      {"follow", true, false, "a repeat: the ground-truth folder of the teach drive; the world is "
+                              "built along its --start-m/--length-m window and --route keeps the "
+                              "frames that follow it"},
       {"no-motion-distortion", false, false, "ablation: render each frame from its stamp pose"},
       {"no-doppler", false, false, "ablation: no Doppler range shift in the radar"},
   };
@@ -97,6 +103,8 @@ int RunSimCommand(int argc, char** argv) {
   if (*length_m <= 0) return fail("--length-m must be > 0, not " + fmt::format("{}", *length_m), 2);
   auto offset_m = args->GetDouble("lateral-offset-m", 0.0);
   if (!offset_m) return fail(offset_m.error().message, 2);
+  if (args->Has("follow") && route_arg == "synthetic")
+    return fail("--follow needs a real drive as --route", 2);
   if (args->Has("lateral-offset-m") && route_arg != "synthetic")
     return fail("--lateral-offset-m applies to --route synthetic only", 2);
 
@@ -144,7 +152,20 @@ int RunSimCommand(int argc, char** argv) {
   } else {
     if (!fs::is_directory(route_arg))
       return fail("--route: '" + route_arg + "' is neither a folder nor 'synthetic'", 2);
-    route = sim::LoadBoreasRoute(route_arg, calib_dir, *start_m, *length_m);
+    if (auto follow = args->Get("follow")) {
+      auto teach = sim::LoadBoreasRoute(*follow, calib_dir, *start_m, *length_m);
+      if (!teach) return fail("--follow: " + teach.error().message, 1);
+      auto whole = sim::LoadBoreasRoute(route_arg, calib_dir, 0.0, 1e9);
+      if (!whole) return fail(whole.error().message, 1);
+      // Along the teach's frames, so that the repeat starts at the map's first vertex.
+      std::vector<Eigen::Vector3d> path;
+      for (int64_t t : teach->lidar_times_us)
+        path.push_back(teach->trajectory.LidarStateAt(t).T_enu_sensor.Translation());
+      route = sim::CropRouteAlong(*whole, path, kFollowMaxOffsetM);
+      options.world_centerline_enu = teach->centerline_enu;
+    } else {
+      route = sim::LoadBoreasRoute(route_arg, calib_dir, *start_m, *length_m);
+    }
   }
   if (!route) return fail(route.error().message, 1);
 

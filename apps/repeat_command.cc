@@ -1,0 +1,86 @@
+// whiteout repeat --sequence DIR --map MAP_DIR --sensor lidar|radar --out FILE
+// Odometry over the repeat sequence with every live scan localized against the closest
+// vertex of a taught map: lidar-to-lidar, radar-to-radar, or radar-to-lidar (a radar
+// drive on a lidar map). Writes Boreas localization estimates (t_test t_ref T_s1_s2).
+#include <fmt/core.h>
+
+#include <filesystem>
+
+#include "apps/cli_args.h"
+#include "apps/runner/repeat_runner.h"
+#include "core/map/map_io.h"
+#include "eval/localization_file.h"
+#include "sensors/sequence/boreas_folder.h"
+
+namespace whiteout::apps {
+
+int RunRepeatCommand(int argc, char** argv) {
+  const std::vector<OptionSpec> specs = {
+      {"sequence", true, true, "Boreas sequence folder (real or simulated) to localize"},
+      {"map", true, true, "map directory written by `whiteout teach`"},
+      {"sensor", true, true, "lidar | radar: the live sensor"},
+      {"out", true, true, "localization file to write (Boreas format, <sequence>.txt)"},
+  };
+  auto args = CliArgs::Parse(argc, argv, specs);
+  if (!args.ok()) {
+    fmt::print(stderr, "{}\n", args.error().message);
+    return 2;
+  }
+  if (args->help_requested()) {
+    fmt::print("{}", CliArgs::Usage("repeat", specs));
+    return 0;
+  }
+  const std::string sensor_name = *args->Get("sensor");
+  if (sensor_name != "lidar" && sensor_name != "radar") {
+    fmt::print(stderr, "repeat: --sensor must be lidar or radar, not '{}'\n", sensor_name);
+    return 2;
+  }
+  auto graph = map::LoadMap(*args->Get("map"));
+  if (!graph.ok()) {
+    fmt::print(stderr, "repeat: {}\n", graph.error().message);
+    return 1;
+  }
+  if (!graph->sensor()) {
+    fmt::print(stderr, "repeat: {}: the map does not say which sensor built it\n",
+               *args->Get("map"));
+    return 1;
+  }
+  auto config = runner::RepeatConfig::For(
+      sensor_name == "lidar" ? sensors::Sensor::kLidar : sensors::Sensor::kRadar,
+      graph->sensor()->name);
+  if (!config.ok()) {
+    fmt::print(stderr, "repeat: {}\n", config.error().message);
+    return 2;
+  }
+  auto seq = sensors::BoreasFolder::Open(*args->Get("sequence"));
+  if (!seq.ok()) {
+    fmt::print(stderr, "repeat: {}\n", seq.error().message);
+    return 1;
+  }
+  auto result = runner::RunRepeat(**seq, *graph, *config, [](const runner::OdometryProgress& p) {
+    if (p.done % 10 == 0 || p.done == p.total)
+      fmt::print(stderr, "\rrepeat: frame {}/{}", p.done, p.total);
+  });
+  fmt::print(stderr, "\n");
+  if (!result.ok()) {
+    fmt::print(stderr, "repeat: {}\n", result.error().message);
+    return 1;
+  }
+  if (result->estimates.empty()) {
+    fmt::print(stderr, "repeat: no frame of {} localized against {}\n", (*seq)->Name(),
+               *args->Get("map"));
+    return 1;
+  }
+  const std::filesystem::path out = *args->Get("out");
+  if (Status s = eval::WriteLocalizationFile(out, result->estimates); !s.ok()) {
+    fmt::print(stderr, "repeat: {}\n", s.error().message);
+    return 1;
+  }
+  fmt::print("{}-to-{}: {} of {} frames localized ({:.1f} ms a frame)\nwrote {}\n", sensor_name,
+             graph->sensor()->name, result->num_localized, result->num_frames,
+             1e3 * result->seconds_localization / std::max<size_t>(1, result->num_frames),
+             out.string());
+  return 0;
+}
+
+}  // namespace whiteout::apps
