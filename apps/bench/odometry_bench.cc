@@ -2,6 +2,7 @@
 // route window: frames are rendered first (not timed), then the runner's own timers
 // measure preprocessing + CT-ICP + map update per frame.
 #include <fmt/core.h>
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <ctime>
@@ -33,6 +34,7 @@ int Run(const std::string& data_root) {
   fmt::print("odometry on a simulated 120 m window of boreas-2021-08-05-13-34 (1000 m in)\n");
   fmt::print("| sensor | frames | features a frame | preprocess ms | CT-ICP ms | map ms | "
              "frames/s | CT-ICP iterations a frame | CPU ms a frame |\n|---|---|---|---|---|---|---|---|---|\n");
+  std::string bootstrap_lines;
   for (const bool lidar : {true, false}) {
     const auto sensor = lidar ? sensors::Sensor::kLidar : sensors::Sensor::kRadar;
     const size_t n = std::min<size_t>(lidar ? 100 : 60, cached.FrameTimes(sensor).size());
@@ -57,6 +59,13 @@ int Run(const std::string& data_root) {
         kept = std::move(*run);
       }
     }
+    // The second frame bootstraps the velocity (several registrations): its share of the
+    // CT-ICP column is a start-up cost that a long drive amortizes away.
+    double bootstrap_ms = 0.0;
+    if (n > 2) {
+      auto two = runner::RunOdometry(cached, config, 0, 2);
+      if (two.ok()) bootstrap_ms = two->seconds_icp * 1e3;
+    }
     size_t features = 0;
     size_t iterations = 0;
     for (const auto& f : kept.frames) {
@@ -72,7 +81,11 @@ int Run(const std::string& data_root) {
                kept.seconds_icp * per, kept.seconds_map * per, static_cast<double>(n) / best,
                static_cast<double>(iterations) / static_cast<double>(n > 1 ? n - 1 : 1),
                best_cpu * per);
+    bootstrap_lines += fmt::format("{} bootstrap (second frame) CT-ICP: {:.1f} ms, {:.1f} ms of each frame's "
+                                   "CT-ICP figure above\n",
+                                   lidar ? "lidar" : "radar", bootstrap_ms, bootstrap_ms / static_cast<double>(n));
   }
+  fmt::print("{}", bootstrap_lines);
   return 0;
 }
 

@@ -44,7 +44,20 @@ struct CtIcpConfig {
   size_t min_matched_points = 20;
   double locked_dim_variance = 1e-6;  // covariance diagonal of dims planar motion locks
 
-  static CtIcpConfig Lidar() { return CtIcpConfig{}; }
+  static CtIcpConfig Lidar() {
+    CtIcpConfig c;
+    // The paper averages over 5 steps; lidar steps from the constant-velocity guess are
+    // already below the thresholds after 2-3, and the 5-step window only forced 5
+    // iterations. Averaging over 3 (the first one with the tight gates) and running the two
+    // wide-gate steps on every 4th point: 1 km simulated windows of the real drives,
+    // 2021-08-05 0.11 % / 0.037 deg/100m (5 steps, every point: 0.11 / 0.035; 3 steps
+    // alone 0.12 / 0.038; 2 steps 0.22 / 0.072), 2021-09-02 0.10 / 0.041 (0.10 / 0.039),
+    // for 3.0 instead of 5.0 iterations and about 1/3 of the CT-ICP time.
+    c.convergence.averaging_num_steps = 3;
+    c.coarse_num_steps = 2;
+    c.coarse_stride = 4;
+    return c;
+  }
   static CtIcpConfig Radar() {
     CtIcpConfig c;
     c.residual = IcpResidual::kPointToPoint;
