@@ -26,6 +26,7 @@ cc_test(
     srcs = ["lidar_preprocess_test.cc"],
     deps = [
         ":lidar",
+        "//sensors/lidar/internal:plane_pca",
         "//sensors/lidar/internal:synthetic_sweep",
         "//third_party:doctest_main",
     ],

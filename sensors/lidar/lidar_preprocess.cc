@@ -50,7 +50,7 @@ struct LidarPreprocessor::Scratch {
   std::vector<Eigen::Vector3i> voxel;    // voxel coordinates of each cropped point
   std::vector<int32_t> cell_of;          // cell id of each cropped point
   std::vector<int32_t> cell_start;       // cells' ranges in the sorted arrays, size cells + 1
-  std::vector<int32_t> cursor;
+  std::vector<int32_t> cursor;           // counting sort: per chunk and cell, counts then cursors
   std::vector<Eigen::Vector3f> sorted;   // cropped points grouped by cell (input order within)
   std::vector<int32_t> sorted_index;     // their cropped indices
   std::vector<Eigen::Vector3i> sorted_voxel;  // and voxel coordinates
@@ -133,20 +133,40 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     }
     s.cell_of[i] = last_id;
   }
-  s.cell_start.assign(size_t(num_cells) + 1, 0);
-  for (size_t i = 0; i < n; ++i) ++s.cell_start[s.cell_of[i] + 1];
-  for (int32_t c = 0; c < num_cells; ++c) s.cell_start[c + 1] += s.cell_start[c];
+  // Counting sort in kSortChunks fixed chunks of the input: per-chunk counts (parallel),
+  // offsets cell-major then chunk-minor (so it stays stable), scatter (parallel).
+  constexpr size_t kSortChunks = 4;
+  const size_t chunk = (n + kSortChunks - 1) / kSortChunks;
+  const size_t nc = size_t(num_cells);
+  s.cursor.assign(kSortChunks * nc, 0);
+  tbb::parallel_for(size_t(0), kSortChunks, [&](size_t ch) {
+    int32_t* count = s.cursor.data() + ch * nc;
+    for (size_t i = ch * chunk; i < std::min(n, (ch + 1) * chunk); ++i) ++count[s.cell_of[i]];
+  });
+  s.cell_start.resize(nc + 1);
+  int32_t running = 0;
+  for (size_t c = 0; c < nc; ++c) {
+    s.cell_start[c] = running;
+    for (size_t ch = 0; ch < kSortChunks; ++ch) {
+      const int32_t count = s.cursor[ch * nc + c];
+      s.cursor[ch * nc + c] = running;
+      running += count;
+    }
+  }
+  s.cell_start[nc] = running;
   s.sorted.resize(n);
   s.sorted_index.resize(n);
   s.sorted_voxel.resize(n);
-  s.cursor.assign(s.cell_start.begin(), s.cell_start.end() - 1);
-  for (size_t i = 0; i < n; ++i) {
-    const auto& p = scan.points[s.cropped[i]];
-    const int32_t at = s.cursor[s.cell_of[i]]++;
-    s.sorted[at] = Eigen::Vector3f(p.x, p.y, p.z);
-    s.sorted_index[at] = static_cast<int32_t>(i);
-    s.sorted_voxel[at] = s.voxel[i];
-  }
+  tbb::parallel_for(size_t(0), kSortChunks, [&](size_t ch) {
+    int32_t* cursor = s.cursor.data() + ch * nc;
+    for (size_t i = ch * chunk; i < std::min(n, (ch + 1) * chunk); ++i) {
+      const auto& p = scan.points[s.cropped[i]];
+      const int32_t at = cursor[s.cell_of[i]]++;
+      s.sorted[at] = Eigen::Vector3f(p.x, p.y, p.z);
+      s.sorted_index[at] = static_cast<int32_t>(i);
+      s.sorted_voxel[at] = s.voxel[i];
+    }
+  });
 
   const int32_t cap = config_.max_samples_per_cell;
   s.thin_start.resize(size_t(num_cells) + 1);
@@ -277,17 +297,19 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
   for (size_t i = 0; i < n; ++i)
     if (s.slot_at[i] >= 0) s.selected.push_back(s.slot_at[i]);
 
-  out.points.reserve(s.selected.size());
-  for (int32_t j : s.selected) {
-    const auto& p = scan.points[s.cropped[s.kept[j]]];
-    cloud::CloudPoint cp;
-    cp.position = Eigen::Vector3f(p.x, p.y, p.z);
-    cp.normal = s.fits[j].normal;
-    cp.score = s.fits[j].score;
-    cp.intensity = p.intensity;
-    cp.dt_s = static_cast<double>(p.t);
-    out.points.push_back(cp);
-  }
+  out.points.resize(s.selected.size());
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, s.selected.size(), 4096), [&](const tbb::blocked_range<size_t>& r) {
+    for (size_t o = r.begin(); o != r.end(); ++o) {
+      const int32_t j = s.selected[o];
+      const auto& p = scan.points[s.cropped[s.kept[j]]];
+      cloud::CloudPoint& cp = out.points[o];
+      cp.position = Eigen::Vector3f(p.x, p.y, p.z);
+      cp.normal = s.fits[j].normal;
+      cp.score = s.fits[j].score;
+      cp.intensity = p.intensity;
+      cp.dt_s = static_cast<double>(p.t);
+    }
+  });
   return out;
 }
 

@@ -10,6 +10,7 @@
 #include <random>
 #include <tuple>
 
+#include "sensors/lidar/internal/plane_pca.h"
 #include "sensors/lidar/internal/synthetic_sweep.h"
 
 namespace whiteout::lidar {
@@ -256,6 +257,35 @@ TEST_CASE("a realistic street sweep: ground and wall normals are right, scan lin
   const NormalQuality ql = Measure(*lines);
   CHECK(ql.ground_good < 0.9 * ql.ground);
   CHECK(ql.wall_good < 0.9 * ql.wall);
+}
+
+TEST_CASE("scores and normals equal a brute-force PCA over every raw neighbour in the radius") {
+  std::mt19937 rng(9);
+  LidarScan scan;
+  AddPlanePatch(&scan, {4.0f, -1.0f, -1.5f}, Eigen::Vector3f(0.1f, 0.2f, 1.0f).normalized(), 1.2f, 0.07f, 0.01f, rng);
+  AddPlanePatch(&scan, {-3.0f, 5.0f, 0.5f}, Eigen::Vector3f(1.0f, -0.3f, 0.2f).normalized(), 1.2f, 0.07f, 0.02f, rng);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  for (int i = 0; i < 400; ++i) {  // clutter, so some neighbourhoods are not planar
+    const Eigen::Vector3f p = Eigen::Vector3f(0.5f, 0.5f, 0.0f) + 1.5f * Eigen::Vector3f(u(rng), u(rng), u(rng));
+    scan.points.push_back({p.x(), p.y(), p.z(), 0.0f, 0.0f, 0.0f});
+  }
+  LidarPreprocessConfig c = KeepAll();
+  c.max_samples_per_cell = 1 << 20;  // no thinning: every raw neighbour counts
+  auto cloud = PreprocessLidar(scan, c);
+  REQUIRE(cloud.ok());
+  REQUIRE(cloud->size() > 100);
+  const float r2 = static_cast<float>(c.neighbour_radius_m * c.neighbour_radius_m);
+  for (const auto& q : cloud->points) {
+    internal::NeighbourMoments m;
+    for (const auto& p : scan.points) {
+      const float dx = p.x - q.position.x(), dy = p.y - q.position.y(), dz = p.z - q.position.z();
+      if (dx * dx + dy * dy + dz * dz <= r2) m.Add(dx, dy, dz);
+    }
+    REQUIRE(m.count >= c.min_neighbours);
+    const internal::PlaneFit ref = internal::FitPlane(m);
+    CHECK(q.score == doctest::Approx(ref.score).epsilon(1e-4));
+    if (ref.score > 0.9f) CHECK(std::abs(q.normal.dot(ref.normal)) > 0.9999f);
+  }
 }
 
 TEST_CASE("bad input is an error, not a crash") {
