@@ -89,11 +89,16 @@ class VoxelHashIndex {
   }
 
   static constexpr uint64_t kEmptyKey = ~uint64_t{0};  // never produced by PackVoxel (bit 63 clear)
+  // 2 x 2 x 2 blocks of neighbouring keys share one mixed hash and take 8 consecutive
+  // slots (two cache lines), so the 27 lookups around a cell touch a few lines, not 27.
   static uint64_t Hash(uint64_t k) {
-    k ^= k >> 33;
-    k *= 0xff51afd7ed558ccdULL;
-    k ^= k >> 33;
-    return k;
+    constexpr uint64_t kLowBits = 1 | (uint64_t{1} << 21) | (uint64_t{1} << 42);
+    const uint64_t low = (k & 1) | ((k >> 20) & 2) | ((k >> 40) & 4);
+    uint64_t h = k & ~kLowBits;
+    h ^= h >> 33;
+    h *= 0xff51afd7ed558ccdULL;
+    h ^= h >> 33;
+    return (h << 3) | low;
   }
   // Key and value side by side: a probe touches one cache line, not two.
   struct Slot {
