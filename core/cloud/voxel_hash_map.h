@@ -70,11 +70,15 @@ class VoxelHashMap {
 
   Key KeyOf(const Eigen::Vector3f& p) const;
   static uint64_t Hash(const Key& k) {
-    // Teschner et al. spatial hash, then a multiplicative mix so low bits are usable.
-    const uint64_t h = (static_cast<uint64_t>(static_cast<uint32_t>(k.x)) * 73856093u) ^
-                       (static_cast<uint64_t>(static_cast<uint32_t>(k.y)) * 19349669u) ^
-                       (static_cast<uint64_t>(static_cast<uint32_t>(k.z)) * 83492791u);
-    return h * 0x9E3779B97F4A7C15ull >> 17;
+    // Teschner et al. spatial hash of the 2 x 2 x 2 block the voxel is in, then a
+    // multiplicative mix so low bits are usable; the voxel's place in its block picks one
+    // of 8 consecutive slots, so a query's neighbouring voxels share cache lines.
+    const uint32_t x = static_cast<uint32_t>(k.x), y = static_cast<uint32_t>(k.y),
+                   z = static_cast<uint32_t>(k.z);
+    const uint64_t h = (static_cast<uint64_t>(x >> 1) * 73856093u) ^
+                       (static_cast<uint64_t>(y >> 1) * 19349669u) ^
+                       (static_cast<uint64_t>(z >> 1) * 83492791u);
+    return ((h * 0x9E3779B97F4A7C15ull >> 17) << 3) | ((x & 1) << 2) | ((y & 1) << 1) | (z & 1);
   }
   int32_t Find(const Key& k) const {
     const size_t mask = slots_.size() - 1;
