@@ -25,7 +25,17 @@ int CellVoxels(const LidarPreprocessConfig& c) {
   return std::max(1, static_cast<int>(std::ceil(c.neighbour_radius_m / c.voxel_size_m - 1e-9)));
 }
 
-inline int32_t FloorDiv(int32_t a, int32_t k) { return a >= 0 ? a / k : -((-a + k - 1) / k); }
+// Cells of 1, 2 or 4 voxels (the usual ones) divide by an arithmetic shift, which floors
+// negative values too; an integer division per coordinate and point cost more than the
+// rest of the cell-key pass.
+inline int32_t FloorDiv(int32_t a, int32_t k) {
+  switch (k) {
+    case 1: return a;
+    case 2: return a >> 1;
+    case 4: return a >> 2;
+    default: return a >= 0 ? a / k : -((-a + k - 1) / k);
+  }
+}
 
 }  // namespace
 
