@@ -2,6 +2,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 
 #if defined(__SSE2__)
@@ -85,13 +86,27 @@ PlaneFit FitPlane(const NeighbourMoments& m) {
   c(1, 2) = c(2, 1) = double(m.syz) * inv - my * mz;
   c(2, 2) = double(m.szz) * inv - mz * mz;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(c);  // eigenvalues ascending
+  es.computeDirect(c, Eigen::EigenvaluesOnly);  // ascending
   const Eigen::Vector3d l = es.eigenvalues();
   if (!(l(2) > 0.0)) return fit;
   const double lmin = std::max(l(0), 0.0);
   fit.score = static_cast<float>(1.0 - lmin / l(2));
   fit.spread = static_cast<float>(std::max(l(1), 0.0) / l(2));
-  fit.normal = es.eigenvectors().col(0).cast<float>().normalized();
+  // Only the normal is needed: the kernel of C - l0 I is along the largest cross product
+  // of two of its rows (what the full solver does for each of the three vectors).
+  Eigen::Matrix3d a = c;
+  a.diagonal().array() -= l(0);
+  const Eigen::Vector3d k0 = a.row(0).cross(a.row(1)), k1 = a.row(0).cross(a.row(2)),
+                        k2 = a.row(1).cross(a.row(2));
+  const double n0 = k0.squaredNorm(), n1 = k1.squaredNorm(), n2 = k2.squaredNorm();
+  const Eigen::Vector3d& k = n0 >= n1 ? (n0 >= n2 ? k0 : k2) : (n1 >= n2 ? k1 : k2);
+  const double kn = std::max({n0, n1, n2});
+  if (kn > 0.0) {
+    fit.normal = (k / std::sqrt(kn)).cast<float>();
+  } else {  // C - l0 I of rank < 2 (two or three equal eigenvalues): any vector will do
+    es.computeDirect(c);
+    fit.normal = es.eigenvectors().col(0).cast<float>().normalized();
+  }
   return fit;
 }
 
