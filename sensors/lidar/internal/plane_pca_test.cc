@@ -52,6 +52,20 @@ TEST_CASE("a noisy plane's score follows lmin / lmax") {
   CHECK(std::abs(f.normal.z()) > 0.999f);
 }
 
+TEST_CASE("a repeated smallest eigenvalue still gives a unit normal orthogonal to the spread") {
+  // Covariance diag(a, b, b): any unit vector in the y-z plane is a valid normal.
+  NeighbourMoments m;
+  for (float s : {-1.0f, 1.0f}) {
+    m.Add(s, 0.0f, 0.0f);
+    m.Add(0.0f, 0.1f * s, 0.0f);
+    m.Add(0.0f, 0.0f, 0.1f * s);
+  }
+  const PlaneFit f = FitPlane(m);
+  CHECK(f.score > 0.98f);
+  CHECK(f.normal.norm() == doctest::Approx(1.0f).epsilon(1e-5));
+  CHECK(std::abs(f.normal.x()) < 1e-4f);
+}
+
 TEST_CASE("too few or coincident points are degenerate (score 0)") {
   NeighbourMoments two;
   two.Add(0, 0, 0);
