@@ -56,6 +56,8 @@ void BindFields(V& v, estimation::CtIcpConfig& c) {
   v("qc_diag", c.qc_diag);
   v("max_iterations", c.max_iterations);
   v("first_num_steps", c.first_num_steps);
+  v("coarse_num_steps", c.coarse_num_steps);
+  v("coarse_stride", c.coarse_stride);
   v("initial_max_pairing_dist_m", c.initial_gates.max_pairing_dist_m);
   v("initial_max_planar_dist_m", c.initial_gates.max_planar_dist_m);
   v("max_pairing_dist_m", c.gates.max_pairing_dist_m);

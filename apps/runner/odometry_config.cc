@@ -58,6 +58,8 @@ Status ValidateOdometryConfig(const OdometryConfig& c) {
   if (c.map.min_insert_distance_m < 0.0 || c.map.min_insert_rotation_deg < 0.0)
     return Error{"map.min_insert_distance_m and map.min_insert_rotation_deg must be >= 0"};
   if (c.ct_icp.max_iterations < 1) return Error{"ct_icp.max_iterations must be >= 1"};
+  if (c.ct_icp.coarse_num_steps < 0 || c.ct_icp.coarse_stride < 1)
+    return Error{"ct_icp.coarse_num_steps must be >= 0 and ct_icp.coarse_stride >= 1"};
   if (c.ct_icp.gates.max_pairing_dist_m > c.map.voxel_size_m + 1e-9)
     return Error{"ct_icp.max_pairing_dist_m (" + std::to_string(c.ct_icp.gates.max_pairing_dist_m) +
                  ") exceeds map.voxel_size_m (" + std::to_string(c.map.voxel_size_m) +
