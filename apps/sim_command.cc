@@ -158,10 +158,7 @@ int RunSimCommand(int argc, char** argv) {
       auto whole = sim::LoadBoreasRoute(route_arg, calib_dir, 0.0, 1e9);
       if (!whole) return fail(whole.error().message, 1);
       // Along the teach's frames, so that the repeat starts at the map's first vertex.
-      std::vector<Eigen::Vector3d> path;
-      for (int64_t t : teach->lidar_times_us)
-        path.push_back(teach->trajectory.LidarStateAt(t).T_enu_sensor.Translation());
-      route = sim::CropRouteAlong(*whole, path, kFollowMaxOffsetM);
+      route = sim::CropRouteAlong(*whole, sim::LidarFramePath(*teach), kFollowMaxOffsetM);
       options.world_centerline_enu = teach->centerline_enu;
     } else {
       route = sim::LoadBoreasRoute(route_arg, calib_dir, *start_m, *length_m);

@@ -30,10 +30,7 @@ Drives MakeDrives() {
                                      SharedDataPath("boreas-calib"), 0.0, 1e6);
   REQUIRE_MESSAGE(second.ok(), second.error().message);
   // Along the teach's own frames, so that the repeat starts at its first vertex.
-  std::vector<Eigen::Vector3d> teach_path;
-  for (int64_t t : teach->lidar_times_us)
-    teach_path.push_back(teach->trajectory.LidarStateAt(t).T_enu_sensor.Translation());
-  auto repeat = sim::CropRouteAlong(*second, teach_path, 5.0);
+  auto repeat = sim::CropRouteAlong(*second, sim::LidarFramePath(*teach), 5.0);
   REQUIRE_MESSAGE(repeat.ok(), repeat.error().message);
   sim::SimulationOptions options;
   options.world_centerline_enu = teach->centerline_enu;

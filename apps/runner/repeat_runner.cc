@@ -89,6 +89,7 @@ cloud::PointCloud FlattenToRadarPlane(const cloud::PointCloud& lidar_submap,
     if (n.norm() < 1e-6) continue;
     n.normalize();
     cloud::CloudPoint f = p;
+    f.score = 1.0f;  // the lidar planarity says nothing of how the radar sees the surface
     f.position = (T_robot_radar * q).cast<float>();
     f.normal = (C_rs * n).cast<float>();
     out.points.push_back(f);
@@ -100,6 +101,22 @@ namespace {
 
 // Search grids of the submaps in use, built on first use (the live drive moves along the
 // chain, so a handful suffices).
+// Lidar submaps hold a point every 0.3 m: a 3 m cell of a facade holds ~100.
+constexpr int kMaxPointsPerCell = 256;
+
+std::unique_ptr<cloud::VoxelHashMap> MakeGrid(const cloud::PointCloud& points, double voxel_m) {
+  auto grid = std::make_unique<cloud::VoxelHashMap>(
+      cloud::VoxelHashMapConfig{voxel_m, kMaxPointsPerCell, 0.0});
+  for (const cloud::CloudPoint& p : points.points) {
+    cloud::MapPoint mp;
+    mp.position = p.position;
+    mp.normal = p.normal;
+    mp.score = p.score;
+    grid->Add(mp);
+  }
+  return grid;
+}
+
 class SubmapGrids {
  public:
   SubmapGrids(const map::PoseGraph& graph, double voxel_m) : graph_(graph), voxel_m_(voxel_m) {}
@@ -108,21 +125,10 @@ class SubmapGrids {
     for (const auto& [id, grid] : grids_)
       if (id == m) return *grid;
     if (grids_.size() >= 4) grids_.pop_front();
-    auto grid = std::make_unique<cloud::VoxelHashMap>(
-        cloud::VoxelHashMapConfig{voxel_m_, kMaxPointsPerCell, 0.0});
-    for (const cloud::CloudPoint& p : graph_.vertex(m).submap.points) {
-      cloud::MapPoint mp;
-      mp.position = p.position;
-      mp.normal = p.normal;
-      mp.score = p.score;
-      grid->Add(mp);
-    }
+    auto grid = MakeGrid(graph_.vertex(m).submap, voxel_m_);
     grids_.emplace_back(m, std::move(grid));
     return *grids_.back().second;
   }
-
-  // Lidar submaps hold a point every 0.3 m: a 3 m cell of a facade holds ~100.
-  static constexpr int kMaxPointsPerCell = 256;
 
  private:
   const map::PoseGraph& graph_;
@@ -165,27 +171,23 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
   initial.diagonal().head<3>().setConstant(lc.initial_sigma_m * lc.initial_sigma_m);
   initial.diagonal().tail<3>().setConstant(lc.initial_sigma_rad * lc.initial_sigma_rad);
   map::UncertainTransform T_rprime_mprime{SE3(), initial};  // last localized frame r'
-  map::UncertainTransform T_r_rprime{SE3(), Matrix6d::Zero()};
-  SE3 T_rprime0, T_prev0;
+  OdometrySince since_rprime;  // T_r,r': the live frame relative to r'
   bool first = true;
   std::vector<Eigen::Vector3d> source;
 
   auto observer = [&](const OdometryFrame& f, const cloud::PointCloud& scan_r) -> Status {
     if (first) {
-      T_rprime0 = f.T_r0;
+      since_rprime.Reset(f);
       first = false;
     } else {
-      T_r_rprime = map::Compose({f.T_r0 * T_prev0.Inverse(), FrameIncrementCovariance(f)},
-                                T_r_rprime);
-      T_r_rprime.T = f.T_r0 * T_rprime0.Inverse();
+      since_rprime.Add(f);
     }
-    T_prev0 = f.T_r0;
     ++out.num_frames;
     // The first scan is not motion compensated (its motion is unknown until the second):
     // the first localization waits for a compensated one.
     if (!localized_once && !f.registered) return Ok{};
     const auto t0 = std::chrono::steady_clock::now();
-    auto prior = map::FindClosestMapVertex(map, m_prime, map::Compose(T_r_rprime, T_rprime_mprime),
+    auto prior = map::FindClosestMapVertex(map, m_prime, map::Compose(since_rprime.T_ra(), T_rprime_mprime),
                                            lc.prior);
     if (!prior.ok()) return Error{seq.Name() + ": localization prior: " + prior.error().message};
     const map::UncertainTransform T_mr_check = map::Invert(prior->T_rm_check);
@@ -196,17 +198,10 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
       const double voxel_m = localized_once
                                  ? lc.map_voxel_size_m
                                  : std::max(lc.map_voxel_size_m, lc.initial_gates.max_pairing_dist_m);
-      flat_grid = std::make_unique<cloud::VoxelHashMap>(
-          cloud::VoxelHashMapConfig{voxel_m, SubmapGrids::kMaxPointsPerCell, 0.0});
-      const cloud::PointCloud flat =
-          FlattenToRadarPlane(map.vertex(prior->m).submap, T_mr_check.T * (*T_rs_live),
-                              lc.max_elevation_rad, lc.max_normal_z);
-      for (const cloud::CloudPoint& p : flat.points) {
-        cloud::MapPoint mp;
-        mp.position = p.position;
-        mp.normal = p.normal;
-        flat_grid->Add(mp);
-      }
+      flat_grid = MakeGrid(FlattenToRadarPlane(map.vertex(prior->m).submap,
+                                               T_mr_check.T * (*T_rs_live),
+                                               lc.max_elevation_rad, lc.max_normal_z),
+                           voxel_m);
     }
     const cloud::VoxelHashMap& target = flatten          ? *flat_grid
                                         : localized_once ? grids.For(prior->m)
@@ -243,8 +238,7 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
     localized_once = true;
     m_prime = prior->m;
     T_rprime_mprime = T_rm;
-    T_rprime0 = f.T_r0;
-    T_r_rprime = {SE3(), Matrix6d::Zero()};
+    since_rprime.Reset(f);
     eval::LocalizationEstimate e;
     e.t_test_us = f.stamp_us;
     e.t_ref_us = map.vertex(prior->m).timestamp_us;

@@ -3,7 +3,6 @@
 #include <deque>
 #include <string>
 
-#include "core/map/uncertain_transform.h"
 
 namespace whiteout::runner {
 
@@ -24,6 +23,8 @@ TeachConfig TeachConfig::Radar() {
   return c;
 }
 
+namespace {
+
 Matrix6d FrameIncrementCovariance(const OdometryFrame& frame) {
   if (frame.registered && frame.covariance.allFinite()) return frame.covariance;
   // Unregistered: the motion prior alone carried the frame; 1 m and ~6 deg, 1 sigma.
@@ -32,46 +33,53 @@ Matrix6d FrameIncrementCovariance(const OdometryFrame& frame) {
   return wide;
 }
 
+}  // namespace
+
+void OdometrySince::Reset(const OdometryFrame& a) {
+  T_a0_ = a.T_r0;
+  T_prev0_ = a.T_r0;
+  T_ra_ = {SE3(), Matrix6d::Zero()};
+}
+
+void OdometrySince::Add(const OdometryFrame& f) {
+  T_ra_ = map::Compose({f.T_r0 * T_prev0_.Inverse(), FrameIncrementCovariance(f)}, T_ra_);
+  T_ra_.T = f.T_r0 * T_a0_.Inverse();  // the mean straight from the odometry, no round-off
+  T_prev0_ = f.T_r0;
+}
+
 Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachConfig& config,
                              const std::function<void(const OdometryProgress&)>& progress) {
   if (config.submap.num_scans < 1) return Error{"teach: submap.num_scans must be >= 1"};
   TeachResult out;
   const map::VertexPolicy policy(config.vertex);
   map::SubmapAccumulator scans(config.submap);
-  SE3 T_k0;  // latest vertex relative to the odometry frame
   map::VertexId k = 0;
+  OdometrySince since_k;  // T_rk: the live frame relative to the latest vertex k
   bool first_submap_pending = false;
-  map::UncertainTransform T_rk{SE3(), Matrix6d::Zero()};  // live frame relative to k
-  SE3 T_prev0;
   size_t frame_index = 0;
+  // Vertex 0 has no scans before it: its submap is the first n scans (or fewer, if the next
+  // vertex or the end comes sooner).
+  auto finish_first_submap = [&] {
+    if (!first_submap_pending) return;
+    map::Vertex& v0 = out.graph.mutable_vertex(k);
+    v0.submap = scans.Build(since_k.T_a0().Inverse(), v0.timestamp_us);
+    first_submap_pending = false;
+  };
 
   auto observer = [&](const OdometryFrame& f, const cloud::PointCloud& scan_r) -> Status {
     const SE3 T_0r = f.T_r0.Inverse();
     scans.AddScan(scan_r, T_0r);
     if (frame_index++ == 0) {
       k = out.graph.AddVertex(map::kTeachRun, f.stamp_us);
-      T_k0 = f.T_r0;
-      T_prev0 = f.T_r0;
+      since_k.Reset(f);
       first_submap_pending = true;
       return Ok{};
     }
-    // T_rk <- T_{r,prev} T_{prev,k}, the increment carrying the frame's own covariance.
-    T_rk = map::Compose({f.T_r0 * T_prev0.Inverse(), FrameIncrementCovariance(f)}, T_rk);
-    T_rk.T = f.T_r0 * T_k0.Inverse();
-    T_prev0 = f.T_r0;
-    if (first_submap_pending &&
-        static_cast<int>(scans.num_scans()) >= config.submap.num_scans) {
-      // Vertex 0 has no scans before it: its submap is the first n scans.
-      map::Vertex& v0 = out.graph.mutable_vertex(k);
-      v0.submap = scans.Build(T_k0.Inverse(), v0.timestamp_us);
-      first_submap_pending = false;
-    }
+    since_k.Add(f);
+    if (static_cast<int>(scans.num_scans()) >= config.submap.num_scans) finish_first_submap();
+    const map::UncertainTransform& T_rk = since_k.T_ra();
     if (!policy.ShouldCreateVertex(T_rk.T)) return Ok{};
-    if (first_submap_pending) {  // the first vertex was followed by fewer than n scans
-      map::Vertex& v0 = out.graph.mutable_vertex(k);
-      v0.submap = scans.Build(T_k0.Inverse(), v0.timestamp_us);
-      first_submap_pending = false;
-    }
+    finish_first_submap();
     const map::VertexId next =
         out.graph.AddVertex(map::kTeachRun, f.stamp_us, scans.Build(T_0r, f.stamp_us));
     map::Edge edge;
@@ -84,17 +92,13 @@ Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachConfig& co
       return Error{seq.Name() + ": teach edge " + std::to_string(k) + " -> " +
                    std::to_string(next) + ": " + st.error().message};
     k = next;
-    T_k0 = f.T_r0;
-    T_rk = {SE3(), Matrix6d::Zero()};
+    since_k.Reset(f);
     return Ok{};
   };
 
   auto run = RunOdometry(seq, config.odometry, 0, 0, progress, observer);
   if (!run.ok()) return run.error();
-  if (first_submap_pending) {
-    map::Vertex& v0 = out.graph.mutable_vertex(k);
-    v0.submap = scans.Build(T_k0.Inverse(), v0.timestamp_us);
-  }
+  finish_first_submap();
   out.odometry = std::move(*run);
   out.graph.SetSensor({config.odometry.sensor == sensors::Sensor::kLidar ? "lidar" : "radar",
                        out.odometry.T_rs});

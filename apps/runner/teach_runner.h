@@ -11,6 +11,7 @@
 #include "core/base/result.h"
 #include "core/map/pose_graph.h"
 #include "core/map/submap.h"
+#include "core/map/uncertain_transform.h"
 #include "core/map/vertex_policy.h"
 #include "sensors/sequence/sequence.h"
 
@@ -33,8 +34,19 @@ struct TeachResult {
 Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachConfig& config,
                              const std::function<void(const OdometryProgress&)>& progress = {});
 
-// The per-frame covariance CT-ICP reports for a frame (that of T_{i,i-1} given the locked
-// previous state), or a wide one where the frame was not registered.
-geometry::Matrix6d FrameIncrementCovariance(const OdometryFrame& frame);
+// The odometry from a reference frame a to the live frame r, T_ra, with each frame's
+// covariance (CT-ICP's, of T_{i,i-1} given the locked previous state; a wide one where the
+// frame was not registered) compounded frame by frame.
+class OdometrySince {
+ public:
+  void Reset(const OdometryFrame& a);
+  void Add(const OdometryFrame& frame);  // T_ra <- T_{r,prev} T_{prev,a}
+  const map::UncertainTransform& T_ra() const { return T_ra_; }
+  const geometry::SE3& T_a0() const { return T_a0_; }
+
+ private:
+  geometry::SE3 T_a0_, T_prev0_;
+  map::UncertainTransform T_ra_;
+};
 
 }  // namespace whiteout::runner

@@ -237,6 +237,30 @@ TEST_CASE("radar CT-ICP: the Doppler correction improves the velocity estimate")
 namespace whiteout::estimation {
 namespace {
 
+// A radar scan of the yard at 10 m/s and 0.2 rad/s (constant), with its map.
+struct RadarCase {
+  TrajectoryState prev, truth;
+  cloud::PointCloud scan;
+  cloud::VoxelHashMap map{cloud::VoxelHashMapConfig{5.0, 200, 0.0}};
+};
+
+RadarCase MakeRadarCase(const SE3& T_rs, int rays_per_azimuth) {
+  RadarCase c;
+  c.prev.t_s = 100.0;
+  c.prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
+  c.prev.w = VarpiFromRobotTwist(Twist(10.0, 0.0, 0.0, 0.0, 0.0, 0.2));
+  c.truth = c.prev;
+  c.truth.t_s = 100.25;
+  c.truth.T_rk = SE3::Exp(0.25 * c.prev.w) * c.prev.T_rk;
+  internal::RadarModel model;
+  model.rays_per_azimuth = rays_per_azimuth;
+  const auto yard = SyntheticScene::Yard();
+  c.scan = internal::SimulateRadar(yard, WnoaInterpolator(c.prev, c.truth), T_rs, 100'250'000,
+                                   model);
+  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) c.map.Add(p);
+  return c;
+}
+
 // The same scan with every point given its own time (offsets of a nanosecond).
 cloud::PointCloud WithUniqueTimes(const cloud::PointCloud& scan) {
   cloud::PointCloud out = scan;
@@ -261,24 +285,11 @@ TEST_CASE("per-time-group and per-point accumulation give the same solution") {
 
   // Radar with Doppler: the 12-dimensional local Jacobian path.
   const SE3 T_rs(geometry::SO3(), Eigen::Vector3d(0.3, 0.0, 1.0));
-  TrajectoryState prev, truth;
-  prev.t_s = 100.0;
-  prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
-  prev.w = VarpiFromRobotTwist(Twist(10.0, 0.0, 0.0, 0.0, 0.0, 0.2));
-  truth = prev;
-  truth.t_s = 100.25;
-  truth.T_rk = SE3::Exp(0.25 * prev.w) * prev.T_rk;
-  internal::RadarModel model;
-  model.rays_per_azimuth = 3;
-  const auto yard = SyntheticScene::Yard();
-  const cloud::PointCloud scan =
-      internal::SimulateRadar(yard, WnoaInterpolator(prev, truth), T_rs, 100'250'000, model);
-  cloud::VoxelHashMap map({5.0, 200, 0.0});
-  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
+  const RadarCase r = MakeRadarCase(T_rs, 3);
   CtIcp radar(CtIcpConfig::Radar());
-  const auto rg = radar.Run({&scan, T_rs, prev, prev, &map});
-  const cloud::PointCloud runique = WithUniqueTimes(scan);
-  const auto rs = radar.Run({&runique, T_rs, prev, prev, &map});
+  const auto rg = radar.Run({&r.scan, T_rs, r.prev, r.prev, &r.map});
+  const cloud::PointCloud runique = WithUniqueTimes(r.scan);
+  const auto rs = radar.Run({&runique, T_rs, r.prev, r.prev, &r.map});
   REQUIRE(rg.ok());
   REQUIRE(rs.ok());
   CHECK((rg->state.T_rk * rs->state.T_rk.Inverse()).Log().norm() < 1e-5);
@@ -334,30 +345,17 @@ TEST_CASE("CT-ICP measurement gradients (pose, velocity, Doppler) match numeric 
   }
 
   const SE3 T_rs(geometry::SO3::RotZ(0.02), Eigen::Vector3d(0.3, 0.1, 1.0));
-  TrajectoryState prev, truth;
-  prev.t_s = 100.0;
-  prev.T_rk = PoseInYard(-10.0, 1.0, 0.1);
-  prev.w = VarpiFromRobotTwist(Twist(10.0, 0.0, 0.0, 0.0, 0.0, 0.2));
-  truth = prev;
-  truth.t_s = 100.25;
-  truth.T_rk = SE3::Exp(0.25 * prev.w) * prev.T_rk;
-  internal::RadarModel model;
-  model.rays_per_azimuth = 2;
-  const auto yard = SyntheticScene::Yard();
-  const cloud::PointCloud scan =
-      internal::SimulateRadar(yard, WnoaInterpolator(prev, truth), T_rs, 100'250'000, model);
-  cloud::VoxelHashMap map({5.0, 200, 0.0});
-  for (const auto& p : yard.Sample(0.2, 0.9, 1.1)) map.Add(p);
-  TrajectoryState roff = truth;
-  roff.T_rk = SE3::Exp(Twist(0.1, -0.05, 0.0, 0.0, 0.0, 0.01)) * truth.T_rk;
+  const RadarCase r = MakeRadarCase(T_rs, 2);
+  TrajectoryState roff = r.truth;
+  roff.T_rk = SE3::Exp(Twist(0.1, -0.05, 0.0, 0.0, 0.0, 0.01)) * r.truth.T_rk;
   roff.w += Twist(1.0, -0.3, 0.0, 0.0, 0.0, 0.05);
   CtIcp radar(CtIcpConfig::Radar());
   SUBCASE("radar with Doppler, grouped times") {
-    CheckGradient(&radar, {&scan, T_rs, prev, roff, &map}, roff, {5.0, 5.0});
+    CheckGradient(&radar, {&r.scan, T_rs, r.prev, roff, &r.map}, roff, {5.0, 5.0});
   }
-  const cloud::PointCloud runique = WithUniqueTimes(scan);
+  const cloud::PointCloud runique = WithUniqueTimes(r.scan);
   SUBCASE("radar with Doppler, one point per time") {
-    CheckGradient(&radar, {&runique, T_rs, prev, roff, &map}, roff, {5.0, 5.0});
+    CheckGradient(&radar, {&runique, T_rs, r.prev, roff, &r.map}, roff, {5.0, 5.0});
   }
 }
 

@@ -340,6 +340,14 @@ std::optional<std::pair<double, double>> ProjectOntoPath(const std::vector<Eigen
 
 }  // namespace
 
+std::vector<Eigen::Vector3d> LidarFramePath(const Route& route) {
+  std::vector<Eigen::Vector3d> path;
+  path.reserve(route.lidar_times_us.size());
+  for (int64_t t : route.lidar_times_us)
+    path.push_back(route.trajectory.LidarStateAt(t).T_enu_sensor.Translation());
+  return path;
+}
+
 Result<Route> CropRouteAlong(const Route& route, const std::vector<Eigen::Vector3d>& path_enu,
                              double max_offset_m) {
   if (path_enu.size() < 2) return Error{"route " + route.name + ": the path to follow has < 2 points"};

@@ -57,6 +57,10 @@ Result<Route> MakeSyntheticRoute(const SyntheticRouteConfig& config);
 // of path (the centerline is cut to match); an error if none do.
 Result<Route> CropRoute(const Route& route, double start_m, double length_m);
 
+// The lidar positions at the route's lidar frames: the path a repeat follows so that it
+// starts at the teach's first frame (the centerline reaches half a second further).
+std::vector<Eigen::Vector3d> LidarFramePath(const Route& route);
+
 // The frames of `route` (a repeat drive) whose vehicle position projects inside `path_enu`
 // (another drive's centerline, the teach) within max_offset_m of it, horizontally; of
 // several such passes, the longest. An error if no frame does.
