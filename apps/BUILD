@@ -65,6 +65,7 @@ cc_binary(
         ":cli_args",
         ":command",
         "//apps/runner:odometry_runner",
+        "//core/pipeline",
         "//apps/runner:repeat_runner",
         "//apps/runner:simulated_odometry",
         "//apps/runner:teach_runner",

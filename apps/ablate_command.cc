@@ -148,9 +148,9 @@ int RunAblateCommand(int argc, char** argv) {
     for (const Condition* c : group) {
       for (const bool lidar : {true, false}) {
         if (lidar ? !(want_lidar && c->lidar) : !(want_radar && c->radar)) continue;
-        auto config = lidar ? runner::OdometryConfig::Lidar() : runner::OdometryConfig::Radar();
-        config.ct_icp.doppler = config.ct_icp.doppler && c->doppler;
-        config.motion_compensation = c->motion_compensation;
+        auto config = lidar ? runner::OdometryRunConfig::Lidar() : runner::OdometryRunConfig::Radar();
+        config.odometry.ct_icp.doppler = config.odometry.ct_icp.doppler && c->doppler;
+        config.odometry.motion_compensation = c->motion_compensation;
         const auto t0 = std::chrono::steady_clock::now();
         fmt::print(stderr, "ablate: {} {} on {} ({:.0f} m from {:.0f} m) ...\n", c->name,
                    lidar ? "lidar" : "radar", route->name, *length_m, *start_m);

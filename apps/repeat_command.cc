@@ -5,6 +5,8 @@
 #include <fmt/core.h>
 
 #include <filesystem>
+#include <map>
+#include <string>
 
 #include "apps/cli_args.h"
 #include "apps/runner/repeat_runner.h"
@@ -45,7 +47,7 @@ int RunRepeatCommand(int argc, char** argv) {
                *args->Get("map"));
     return 1;
   }
-  auto config = runner::RepeatConfig::For(
+  auto config = runner::RepeatRunConfig::For(
       sensor_name == "lidar" ? sensors::Sensor::kLidar : sensors::Sensor::kRadar,
       graph->sensor()->name);
   if (!config.ok()) {
@@ -76,10 +78,15 @@ int RunRepeatCommand(int argc, char** argv) {
     fmt::print(stderr, "repeat: {}\n", s.error().message);
     return 1;
   }
-  fmt::print("{}-to-{}: {} of {} frames localized ({:.1f} ms a frame)\nwrote {}\n", sensor_name,
+  fmt::print("{}-to-{}: {} of {} frames localized ({:.1f} ms a frame)", sensor_name,
              graph->sensor()->name, result->num_localized, result->num_frames,
-             1e3 * result->seconds_localization / std::max<size_t>(1, result->num_frames),
-             out.string());
+             1e3 * result->seconds_localization / std::max<size_t>(1, result->num_frames));
+  // Why the others were not: one count per status.
+  std::map<std::string, size_t> not_localized;
+  for (const pipeline::Localization& l : result->localizations)
+    if (!l.localized()) ++not_localized[pipeline::LocalizationStatusName(l.status)];
+  for (const auto& [status, n] : not_localized) fmt::print("; {} {}", n, status);
+  fmt::print("\nwrote {}\n", out.string());
   return 0;
 }
 

@@ -37,7 +37,7 @@ int RunTeachCommand(int argc, char** argv) {
     return 2;
   }
   const bool lidar = sensor_name == "lidar";
-  runner::TeachConfig config = lidar ? runner::TeachConfig::Lidar() : runner::TeachConfig::Radar();
+  runner::TeachRunConfig config = lidar ? runner::TeachRunConfig::Lidar() : runner::TeachRunConfig::Radar();
   std::optional<std::filesystem::path> config_path;
   if (auto c = args->Get("config")) config_path = *c;
   auto odometry = runner::LoadOdometryConfig(config.odometry.sensor, config_path);

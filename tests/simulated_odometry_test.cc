@@ -27,7 +27,7 @@ std::unique_ptr<sim::SimulatedSequence> ShortWindow(
 
 TEST_CASE("lidar odometry on a simulated window of the real drive drifts little") {
   const auto seq = ShortWindow(true, false);
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Lidar());
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Lidar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
   fmt::print("lidar: {} frames, {} failed, {:.3f} % {:.4f} deg/100m over {} segments\n",
@@ -44,7 +44,7 @@ TEST_CASE("lidar odometry starting at 13 m/s on the second drive") {
   // is lined with facades parallel to it: with 10,000 best-scored features (nearly all road
   // and facade) this window drifted 158 %; with the paper's 20,000 it measures 0.02 %.
   const auto seq = ShortWindow(true, false, 1000.0, 150.0, "boreas-gt/boreas-2021-09-02-11-42");
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Lidar());
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Lidar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
   fmt::print("lidar 09-02: {} frames, {:.3f} % {:.4f} deg/100m over {} segments\n",
@@ -57,7 +57,7 @@ TEST_CASE("lidar odometry starting at 13 m/s on the second drive") {
 
 TEST_CASE("radar odometry on a simulated window of the real drive drifts little") {
   const auto seq = ShortWindow(false, true);
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Radar());
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Radar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
   fmt::print("radar: {} frames, {} failed, {:.3f} % {:.4f} deg/100m over {} segments\n",
@@ -77,7 +77,7 @@ TEST_CASE("radar odometry follows the real drive through a 34 s stop and the res
   // copies, leaves the odometry behind (27-34 % here); a lateral velocity frozen by the
   // prior at its value from before the stop makes it creep sideways (3.1 % / 1.4).
   const auto seq = ShortWindow(false, true, 1290.0, 120.0);
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryConfig::Radar());
+  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Radar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
   fmt::print("radar through a stop: {} frames, {} failed, {:.3f} % {:.4f} deg/100m over {} "

@@ -61,7 +61,7 @@ eval::LocalizationResult Score(const Drives& d, const runner::RepeatResult& r, S
 map::PoseGraph TeachAndReload(const sim::SimulatedSequence& seq, Sensor sensor,
                               const std::string& name) {
   auto teach = runner::RunTeach(
-      seq, sensor == Sensor::kLidar ? runner::TeachConfig::Lidar() : runner::TeachConfig::Radar());
+      seq, sensor == Sensor::kLidar ? runner::TeachRunConfig::Lidar() : runner::TeachRunConfig::Radar());
   REQUIRE_MESSAGE(teach.ok(), teach.error().message);
   // 150 m at a vertex every 10 m.
   CHECK(teach->graph.num_vertices() >= 14);
@@ -101,7 +101,7 @@ TEST_CASE("teach and repeat: lidar-to-lidar, radar-to-radar and radar-to-lidar l
   };
   for (const Case& c : cases) {
     CAPTURE(c.name);
-    auto config = runner::RepeatConfig::For(c.live, c.map->sensor()->name);
+    auto config = runner::RepeatRunConfig::For(c.live, c.map->sensor()->name);
     REQUIRE(config.ok());
     auto r = runner::RunRepeat(*d.repeat, *c.map, *config);
     REQUIRE_MESSAGE(r.ok(), r.error().message);

@@ -41,7 +41,7 @@ int Run(const std::string& data_root) {
     for (size_t i = 0; i < n; ++i) {  // render once, outside the timed runs
       if (lidar ? !cached.Lidar(i).ok() : !cached.Radar(i).ok()) return 1;
     }
-    const auto config = lidar ? runner::OdometryConfig::Lidar() : runner::OdometryConfig::Radar();
+    const auto config = lidar ? runner::OdometryRunConfig::Lidar() : runner::OdometryRunConfig::Radar();
     double best = 1e9, best_cpu = 0.0;
     runner::OdometryRun kept;
     for (int repeat = 0; repeat < 3; ++repeat) {  // best of 3: the machine is shared

@@ -24,11 +24,13 @@ cc_test(
 cc_library(
     name = "odometry_runner",
     srcs = [
+        "feature_source.cc",
         "odometry_config.cc",
         "odometry_runner.cc",
     ],
     hdrs = [
         "config_binders.h",
+        "feature_source.h",
         "odometry_config.h",
         "odometry_runner.h",
     ],
@@ -36,9 +38,9 @@ cc_library(
         ":config_yaml",
         "//core/base:result",
         "//core/cloud:point_cloud",
-        "//core/cloud:voxel_hash_map",
         "//core/estimation:ct_icp",
         "//core/geometry",
+        "//core/pipeline",
         "//eval:stamped_pose",
         "//sensors/lidar",
         "//sensors/radar",
@@ -61,7 +63,7 @@ cc_library(
     ],
 )
 
-# Teach: odometry building the topometric map (vertices every 10 m / 30 deg, submaps).
+# Teach over a sequence: frames preprocessed and pushed into core/pipeline's Teach.
 cc_library(
     name = "teach_runner",
     srcs = ["teach_runner.cc"],
@@ -69,31 +71,21 @@ cc_library(
     deps = [
         ":odometry_runner",
         "//core/map",
+        "//core/pipeline",
         "//sensors/sequence",
     ],
 )
 
-# Repeat: odometry plus localization against the closest map vertex (three pipelines).
+# Repeat over a sequence: frames preprocessed and pushed into core/pipeline's Repeat.
 cc_library(
     name = "repeat_runner",
     srcs = ["repeat_runner.cc"],
     hdrs = ["repeat_runner.h"],
     deps = [
         ":odometry_runner",
-        ":teach_runner",
-        "//core/cloud:voxel_hash_map",
-        "//core/estimation:icp",
         "//core/map",
+        "//core/pipeline",
         "//eval:localization_file",
         "//sensors/sequence",
-    ],
-)
-
-cc_test(
-    name = "repeat_runner_test",
-    srcs = ["repeat_runner_test.cc"],
-    deps = [
-        ":repeat_runner",
-        "//third_party:doctest_main",
     ],
 )

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <string>
 
-#include "apps/runner/odometry_config.h"
+#include "core/pipeline/odometry_config.h"
 #include "core/estimation/ct_icp.h"
 #include "sensors/lidar/lidar_preprocess_config.h"
 #include "sensors/radar/radar_detect_config.h"
@@ -81,7 +81,7 @@ void BindFields(V& v, estimation::CtIcpConfig& c) {
 }
 
 template <class V>
-void BindFields(V& v, OdometryMapConfig& c) {
+void BindFields(V& v, pipeline::OdometryMapConfig& c) {
   v("voxel_size_m", c.voxel_size_m);
   v("min_point_spacing_m", c.min_point_spacing_m);
   v("max_points_per_voxel", c.max_points_per_voxel);
@@ -92,7 +92,7 @@ void BindFields(V& v, OdometryMapConfig& c) {
 
 // Switches of the odometry run itself.
 template <class V>
-void BindFields(V& v, OdometryConfig& c) {
+void BindFields(V& v, pipeline::OdometryConfig& c) {
   v("motion_compensation", c.motion_compensation);
 }
 

@@ -5,7 +5,7 @@
 
 namespace whiteout::runner {
 
-Result<OdometryScore> ScoreOdometry(const sensors::Sequence& seq, const OdometryConfig& config) {
+Result<OdometryScore> ScoreOdometry(const sensors::Sequence& seq, const OdometryRunConfig& config) {
   const bool lidar = config.sensor == sensors::Sensor::kLidar;
   const auto gt_records = seq.GroundTruth(config.sensor);
   if (gt_records.empty())

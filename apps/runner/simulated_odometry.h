@@ -21,6 +21,6 @@ struct OdometryScore {
 
 // Runs odometry over `seq` with `config` and evaluates it in SE(3) (lidar) or SE(2)
 // (radar) against the sequence's ground truth.
-Result<OdometryScore> ScoreOdometry(const sensors::Sequence& seq, const OdometryConfig& config);
+Result<OdometryScore> ScoreOdometry(const sensors::Sequence& seq, const OdometryRunConfig& config);
 
 }  // namespace whiteout::runner

@@ -123,6 +123,7 @@ cc_library(
     visibility = [
         "//apps/bench:__pkg__",
         "//core/estimation:__pkg__",
+        "//core/pipeline:__pkg__",
     ],
     deps = [
         ":doppler",

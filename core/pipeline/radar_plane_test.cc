@@ -1,10 +1,10 @@
-#include "apps/runner/repeat_runner.h"
+#include "core/pipeline/radar_plane.h"
 
 #include <doctest/doctest.h>
 
 #include <cmath>
 
-namespace whiteout::runner {
+namespace whiteout::pipeline {
 namespace {
 
 using geometry::SE3;
@@ -39,23 +39,5 @@ TEST_CASE("radar-to-lidar keeps the lidar points near the radar plane, flattened
   CHECK(flat.points[1].position.y() == doctest::Approx(5.0f));
 }
 
-TEST_CASE("a repeat pipeline exists for lidar-to-lidar, radar-to-radar and radar-to-lidar only") {
-  auto ll = RepeatConfig::For(sensors::Sensor::kLidar, "lidar");
-  REQUIRE(ll.ok());
-  CHECK(ll->localization.icp.residual == estimation::IcpResidual::kPointToPlane);
-  CHECK_FALSE(ll->localization.icp.planar_motion);
-  auto rr = RepeatConfig::For(sensors::Sensor::kRadar, "radar");
-  REQUIRE(rr.ok());
-  CHECK(rr->localization.icp.residual == estimation::IcpResidual::kPointToPoint);
-  CHECK(rr->localization.icp.planar_motion);
-  auto rl = RepeatConfig::For(sensors::Sensor::kRadar, "lidar");
-  REQUIRE(rl.ok());
-  CHECK(rl->localization.icp.residual == estimation::IcpResidual::kPointToPlane);
-  CHECK(rl->localization.icp.planar_motion);
-  auto lr = RepeatConfig::For(sensors::Sensor::kLidar, "radar");
-  REQUIRE_FALSE(lr.ok());
-  CHECK(lr.error().message.find("radar map") != std::string::npos);
-}
-
 }  // namespace
-}  // namespace whiteout::runner
+}  // namespace whiteout::pipeline

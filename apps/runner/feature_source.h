@@ -1,0 +1,41 @@
+// A sequence's frames of one sensor turned into feature scans by sensors/ (lidar plane
+// features or radar targets), ready to push into core/pipeline; and the sensor's extrinsic
+// in the robot (vehicle) frame, read from the sequence's calibration.
+#pragma once
+
+#include <cstddef>
+
+#include "apps/runner/odometry_config.h"
+#include "core/base/result.h"
+#include "core/cloud/point_cloud.h"
+#include "core/geometry/se3.h"
+#include "sensors/lidar/lidar_preprocess.h"
+#include "sensors/radar/radar_detect.h"
+#include "sensors/sequence/sequence.h"
+
+namespace whiteout::runner {
+
+// T_applanix_vehicle: vehicle x (forward) is applanix +y, vehicle y (left) is applanix -x.
+geometry::SE3 ApplanixFromVehicle();
+// Sensor -> robot (vehicle) extrinsic of the sequence's lidar or radar.
+Result<geometry::SE3> RobotFromSensor(const sensors::Sequence& seq, sensors::Sensor sensor);
+const char* SensorName(sensors::Sensor sensor);  // "lidar", "radar"
+
+class FeatureSource {
+ public:
+  FeatureSource(const sensors::Sequence& seq, const OdometryRunConfig& config)
+      : seq_(seq), sensor_(config.sensor), lidar_(config.lidar), radar_(config.radar) {}
+
+  // Reads and preprocesses frame `index`; the error names the sequence and the frame.
+  Result<cloud::PointCloud> Frame(size_t index);
+  double preprocess_seconds() const { return preprocess_s_; }  // summed over Frame calls
+
+ private:
+  const sensors::Sequence& seq_;
+  sensors::Sensor sensor_;
+  lidar::LidarPreprocessor lidar_;
+  radar::RadarDetector radar_;
+  double preprocess_s_ = 0.0;
+};
+
+}  // namespace whiteout::runner

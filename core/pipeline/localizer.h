@@ -1,0 +1,118 @@
+// Localization of one live scan against one map vertex (paper, Sec. III-A): rigid ICP with
+// a pose prior against the vertex's submap. Lidar-to-lidar: point-to-plane in SE(3);
+// radar-to-radar: point-to-point in SE(2); radar-to-lidar: point-to-plane in SE(2) against
+// the lidar submap cut along the live radar's plane (radar_plane.h).
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "core/base/result.h"
+#include "core/cloud/point_cloud.h"
+#include "core/cloud/voxel_hash_map.h"
+#include "core/estimation/icp.h"
+#include "core/map/localization_prior.h"
+#include "core/map/pose_graph.h"
+#include "core/map/uncertain_transform.h"
+
+namespace whiteout::pipeline {
+
+struct LocalizationConfig {
+  estimation::IcpConfig icp;
+  double map_voxel_size_m = 1.0;       // the submap's search grid; >= the pairing distance
+  double min_matched_fraction = 0.3;   // the paper's acceptance test (lidar)
+  // Radar-to-lidar: lidar map points kept near the radar plane.
+  double max_elevation_rad = 0.05;
+  double max_normal_z = 0.5;
+  map::LocalizationPriorConfig prior;
+  // The first scan's prior: at the first map vertex, within these standard deviations.
+  // Until the first success the search reaches as far as initial_gates (on a grid of that
+  // cell size): the drive starts near, not at, the map's first vertex.
+  double initial_sigma_m = 10.0;
+  double initial_sigma_rad = 0.1;
+  estimation::AssociationGates initial_gates{3.0, 1.0};
+  int initial_offsets = 3;             // starts at 0, +-1, ..., +-3 steps along the heading
+  double initial_offset_step_m = 1.0;
+
+  static LocalizationConfig LidarToLidar();
+  static LocalizationConfig RadarToRadar();
+  static LocalizationConfig RadarToLidar();
+  // The pipeline for a live sensor ("lidar", "radar") against a map built by another; an
+  // error for lidar against a radar map.
+  static Result<LocalizationConfig> For(const std::string& live_sensor,
+                                        const std::string& map_sensor);
+};
+
+enum class LocalizationStatus {
+  kLocalized,
+  kWaitingForMotion,  // before the first localization: the scan is not motion compensated
+  kNoData,            // the live scan or the vertex's submap is empty
+  kNotConverged,      // ICP found too few points to solve
+  kTooFewMatches,     // fewer matched points than the acceptance test asks
+};
+const char* LocalizationStatusName(LocalizationStatus status);
+
+struct Localization {
+  LocalizationStatus status = LocalizationStatus::kWaitingForMotion;
+  std::string reason;            // why not localized; empty when localized
+  map::VertexId vertex = 0;      // the map vertex m tried
+  int64_t vertex_stamp_us = 0;
+  // Localized: the live robot frame r relative to m, T_rm, with ICP's covariance (inverse
+  // Gauss-Newton Hessian, prior included). Otherwise the prior it started from.
+  map::UncertainTransform T_rm;
+  // Localized: the live sensor s2 in the map sensor's frame s1 at the vertex (the Boreas
+  // localization convention, T_s1_s2).
+  geometry::SE3 T_s1_s2;
+  double matched_fraction = 0.0;
+
+  bool localized() const { return status == LocalizationStatus::kLocalized; }
+};
+
+class Localizer {
+ public:
+  // `map` must outlive the localizer and carry its sensor; `live` is the live sensor with
+  // its extrinsic in the robot frame.
+  static Result<Localizer> Create(const LocalizationConfig& config, const map::PoseGraph& map,
+                                  const map::MapSensor& live);
+
+  // Localizes `scan_r` (the live scan motion-compensated into the robot frame) against
+  // vertex m's submap from the prior T_rm_check. `search`: no localization has been accepted
+  // yet, so the prior is loose: wide gates, and starts at offsets along the heading.
+  Localization Localize(const cloud::PointCloud& scan_r, map::VertexId m,
+                        const map::UncertainTransform& T_rm_check, bool search);
+
+  const LocalizationConfig& config() const { return config_; }
+
+ private:
+  // Search grids of the submaps in use, built on first use (the live drive moves along the
+  // chain, so a handful suffices).
+  class SubmapGrids {
+   public:
+    SubmapGrids(const map::PoseGraph* graph, double voxel_m) : graph_(graph), voxel_m_(voxel_m) {}
+    const cloud::VoxelHashMap& For(map::VertexId m);
+
+   private:
+    const map::PoseGraph* graph_;
+    double voxel_m_;
+    std::deque<std::pair<map::VertexId, std::unique_ptr<cloud::VoxelHashMap>>> grids_;
+  };
+
+  Localizer(const LocalizationConfig& config, const map::PoseGraph& map,
+            const map::MapSensor& live);
+
+  LocalizationConfig config_;
+  const map::PoseGraph* map_;
+  geometry::SE3 T_rs_live_;
+  geometry::SE3 T_s1_r_;  // map sensor <- robot
+  bool flatten_ = false;  // radar-to-lidar
+  estimation::IcpConfig wide_icp_;
+  SubmapGrids grids_;
+  SubmapGrids wide_grids_;
+  std::vector<Eigen::Vector3d> source_;
+};
+
+}  // namespace whiteout::pipeline

@@ -1,0 +1,95 @@
+#include "core/pipeline/localizer.h"
+
+#include <doctest/doctest.h>
+
+#include "core/pipeline/internal/yard_drive.h"
+#include "core/pipeline/teach.h"
+
+namespace whiteout::pipeline {
+namespace {
+
+using geometry::Matrix6d;
+using geometry::SE3;
+
+struct OneVertexMap {
+  map::PoseGraph map;
+  internal::YardDrive drive;
+};
+
+// A lidar map of one vertex: the drive's first three scans.
+OneVertexMap MakeMap() {
+  OneVertexMap m{{}, internal::LidarYardDrive(3, -12.0, -3.0, 0.1, 6.0, 0.1)};
+  auto teach = Teach::Create(OdometryConfig::Lidar(), TeachConfig::Lidar(),
+                             {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(teach.ok());
+  for (const auto& s : m.drive.scans) REQUIRE(teach->Push(s.features).ok());
+  m.map = teach->Snapshot();
+  REQUIRE(m.map.num_vertices() == 1);
+  return m;
+}
+
+// The live scan at the vertex, rigidly in the robot frame (a scan at zero motion).
+cloud::PointCloud RobotFrameScan(const internal::YardDrive& d, const SE3& T_robot_sensor) {
+  const auto live = internal::LidarYardDrive(1, -11.5, -2.8, 0.12, 0.0, 0.0);
+  cloud::PointCloud scan = live.scans[0].features;
+  for (auto& p : scan.points) {
+    p.position = (T_robot_sensor * p.position.cast<double>()).cast<float>();
+    p.normal = (T_robot_sensor.Rotation() * p.normal.cast<double>()).cast<float>();
+  }
+  (void)d;
+  return scan;
+}
+
+map::UncertainTransform Prior(const SE3& T, double sigma_m, double sigma_rad) {
+  Matrix6d cov = Matrix6d::Zero();
+  cov.diagonal() << sigma_m * sigma_m, sigma_m * sigma_m, sigma_m * sigma_m,
+      sigma_rad * sigma_rad, sigma_rad * sigma_rad, sigma_rad * sigma_rad;
+  return {T, cov};
+}
+
+TEST_CASE("the localizer registers a live scan to the vertex from a prior 0.3 m off") {
+  const OneVertexMap m = MakeMap();
+  auto localizer = Localizer::Create(LocalizationConfig::LidarToLidar(), m.map,
+                                     {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(localizer.ok());
+  const cloud::PointCloud scan = RobotFrameScan(m.drive, m.drive.T_robot_sensor);
+  const SE3 T_r_yard =
+      SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
+  const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
+  const SE3 off = SE3::Exp((geometry::Vector6d() << 0.2, -0.2, 0.05, 0, 0, 0.01).finished()) * truth;
+  const Localization l = localizer->Localize(scan, 0, Prior(off, 0.5, 0.05), false);
+  REQUIRE_MESSAGE(l.localized(), l.reason);
+  CHECK(internal::TranslationError(l.T_rm.T, truth) < 0.01);
+  CHECK(l.matched_fraction > 0.5);
+  // The Hessian's covariance is far tighter than the prior's.
+  CHECK(l.T_rm.covariance(0, 0) < 0.01 * 0.25);
+}
+
+TEST_CASE("the localizer says why it did not localize") {
+  const OneVertexMap m = MakeMap();
+  auto localizer = Localizer::Create(LocalizationConfig::LidarToLidar(), m.map,
+                                     {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(localizer.ok());
+  const cloud::PointCloud scan = RobotFrameScan(m.drive, m.drive.T_robot_sensor);
+  // Three in four points far from anything mapped (what a scan of somewhere else gives).
+  cloud::PointCloud elsewhere = scan;
+  for (size_t i = 0; i < elsewhere.size(); ++i)
+    if (i % 4 != 0) elsewhere.points[i].position.z() += 40.0f;
+  const SE3 T_r_yard =
+      SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
+  const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
+  const Localization few = localizer->Localize(elsewhere, 0, Prior(truth, 0.5, 0.05), false);
+  CHECK(few.status == LocalizationStatus::kTooFewMatches);
+  CHECK(few.reason.find("matched") != std::string::npos);
+  const Localization empty = localizer->Localize(cloud::PointCloud{}, 0, Prior(truth, 0.5, 0.05), false);
+  CHECK(empty.status == LocalizationStatus::kNoData);
+  CHECK(std::string(LocalizationStatusName(empty.status)) == "no data");
+  // Nothing within the gates: a prior 30 m away finds too few points to solve.
+  const SE3 far(geometry::SO3(), Eigen::Vector3d(0.0, 0.0, 30.0));
+  const Localization lost = localizer->Localize(scan, 0, Prior(far * truth, 0.5, 0.05), false);
+  CHECK_FALSE(lost.localized());
+  CHECK_FALSE(lost.reason.empty());
+}
+
+}  // namespace
+}  // namespace whiteout::pipeline

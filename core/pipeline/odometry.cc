@@ -1,0 +1,244 @@
+#include "core/pipeline/odometry.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <utility>
+
+namespace whiteout::pipeline {
+namespace {
+
+using estimation::TrajectoryState;
+using geometry::SE3;
+
+// Bootstrap fixed point: at most this many registrations, stopping once the translational
+// velocity changes by less than kBootstrapSettled_mps (it settles in 3-4 on the simulator).
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+constexpr int kBootstrapMaxPasses = 10;
+constexpr double kBootstrapSettled_mps = 0.01;
+// Forward speeds the first registration also starts from, besides standing still.
+constexpr double kBootstrapSpeedGuesses[] = {5.0, 10.0, 15.0, 20.0};
+// Velocity dimensions whose Qc is below this fraction of the largest are ones the prior all
+// but freezes (radar: vertical, roll, pitch at 1e-4 vs 10 forward, 0.03 lateral, 0.01 yaw).
+constexpr double kFrozenQcRatio = 5e-4;
+
+double Seconds(std::chrono::steady_clock::time_point since) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+void AddToMap(const cloud::PointCloud& undistorted_k, cloud::VoxelHashMap* map) {
+  for (const auto& p : undistorted_k.points) {
+    cloud::MapPoint m;
+    m.position = p.position;
+    m.normal = p.normal;
+    m.score = p.score;
+    map->Add(m);
+  }
+}
+
+cloud::PointCloud RigidlyTransformed(const cloud::PointCloud& scan, const SE3& T) {
+  cloud::PointCloud out = scan;
+  const Eigen::Matrix3f C = T.Rotation().Matrix().cast<float>();
+  const Eigen::Vector3f t = T.Translation().cast<float>();
+  for (auto& p : out.points) {
+    p.position = C * p.position + t;
+    p.normal = C * p.normal;
+  }
+  return out;
+}
+
+// The bootstrap searches as far as CT-ICP's initial gate (lidar 3 m, radar 5 m): the first
+// displacement is unknown and can exceed the running map's one-voxel reach (a 10 Hz lidar
+// at 13 m/s moves 1.3 m between sweeps).
+cloud::VoxelHashMapConfig BootstrapMapConfig(const OdometryConfig& c) {
+  const double voxel_m = std::max(c.map.voxel_size_m, c.ct_icp.initial_gates.max_pairing_dist_m);
+  return {voxel_m,
+          static_cast<int>(std::ceil(c.map.max_points_per_voxel *
+                                     std::pow(voxel_m / c.map.voxel_size_m, 2))),
+          c.map.min_point_spacing_m};
+}
+
+estimation::CtIcpConfig BootstrapIcpConfig(const OdometryConfig& c) {
+  estimation::CtIcpConfig weak_prior = c.ct_icp;
+  weak_prior.qc_diag *= 1e6;
+  weak_prior.doppler = false;  // its velocity is meaningless while every point sits at the stamp
+  weak_prior.first_num_steps = std::max(weak_prior.first_num_steps, 10);  // wide gates longer
+  return weak_prior;
+}
+
+bool AllFinite(const cloud::PointCloud& scan) {
+  for (const auto& p : scan.points)
+    if (!p.position.allFinite() || !std::isfinite(p.dt_s)) return false;
+  return true;
+}
+
+}  // namespace
+
+Odometry::Odometry(const OdometryConfig& config, const SE3& T_robot_sensor)
+    : config_(config),
+      T_rs_(T_robot_sensor),
+      doppler_beta_(config.ct_icp.doppler ? config.ct_icp.doppler_beta : 0.0),
+      map_({config.map.voxel_size_m, config.map.max_points_per_voxel,
+            config.map.min_point_spacing_m}),
+      boot_map_(BootstrapMapConfig(config)),
+      icp_(config.ct_icp),
+      bootstrap_icp_(BootstrapIcpConfig(config)) {}
+
+Result<Odometry> Odometry::Create(const OdometryConfig& config, const SE3& T_robot_sensor) {
+  if (Status valid = ValidateOdometryConfig(config); !valid.ok()) return valid.error();
+  if (!T_robot_sensor.Translation().allFinite() ||
+      !T_robot_sensor.Rotation().Matrix().allFinite())
+    return Error{"odometry: the sensor extrinsic T_robot_sensor is not finite"};
+  return Odometry(config, T_robot_sensor);
+}
+
+OdometryOutput Odometry::StartMap(cloud::PointCloud scan) {
+  // The first scan defines the odometry frame; its motion is unknown until the second scan,
+  // which re-inserts it undistorted (Bootstrap).
+  previous_ = TrajectoryState{};
+  previous_.t_s = scan.StampSeconds();
+  OdometryOutput out;
+  out.estimate.stamp_us = scan.stamp_us;
+  out.estimate.num_features = scan.size();
+  out.scan_r = RigidlyTransformed(scan, T_rs_);
+  AddToMap(out.scan_r, &map_);
+  AddToMap(out.scan_r, &boot_map_);
+  first_scan_ = std::move(scan);
+  return out;
+}
+
+Result<OdometryOutput> Odometry::Push(cloud::PointCloud scan) {
+  if (num_scans_ > 0 && scan.stamp_us <= last_stamp_us_)
+    return Error{"odometry: scan stamped " + std::to_string(scan.stamp_us) +
+                 " us is not after the previous scan (" + std::to_string(last_stamp_us_) +
+                 " us): out of order or repeated; ignored"};
+  if (!AllFinite(scan))
+    return Error{"odometry: scan stamped " + std::to_string(scan.stamp_us) +
+                 " us has a non-finite point position or time; ignored"};
+  if (num_scans_ == 0 && scan.empty())
+    return Error{"odometry: the first scan (stamped " + std::to_string(scan.stamp_us) +
+                 " us) has no features; the map cannot start from it"};
+  if (!config_.motion_compensation)
+    for (auto& p : scan.points) p.dt_s = 0.0;
+  last_stamp_us_ = scan.stamp_us;
+  if (num_scans_++ == 0) return StartMap(std::move(scan));
+
+  auto t0 = std::chrono::steady_clock::now();
+  OdometryOutput out;
+  OdometryEstimate& estimate = out.estimate;
+  estimate.stamp_us = scan.stamp_us;
+  estimate.num_features = scan.size();
+  const double dt = scan.StampSeconds() - previous_.t_s;
+  TrajectoryState guess;
+  guess.t_s = scan.StampSeconds();
+  guess.T_rk = SE3::Exp(dt * previous_.w) * previous_.T_rk;
+  guess.w = previous_.w;
+  estimation::CtIcpProblem problem{&scan, T_rs_, previous_, guess, &map_};
+  if (bootstrap_pending_ && !scan.empty()) {
+    Bootstrap(scan, &problem);
+    bootstrap_pending_ = false;
+    first_scan_ = cloud::PointCloud{};
+  }
+  auto result = icp_.Run(problem);
+  timings_.icp_s += Seconds(t0);
+
+  TrajectoryState current = guess;
+  if (result.ok()) {
+    current = result->state;
+    estimate.covariance = result->pose_covariance;
+    estimate.iterations = result->iterations;
+    estimate.matched_fraction = result->matched_fraction;
+    estimate.registered = true;
+  } else {
+    ++num_failed_;  // keep going on the motion prior
+  }
+  // The bootstrap may have replaced the previous state's velocity.
+  const TrajectoryState& previous = problem.previous;
+  estimate.T_r0 = current.T_rk;
+  estimate.twist = estimation::RobotTwistFromVarpi(current.w);
+  t0 = std::chrono::steady_clock::now();
+  const estimation::WnoaInterpolator trajectory(previous, current);
+  out.scan_r = estimation::UndistortToRobotFrame(scan, T_rs_, trajectory, doppler_beta_);
+  const SE3 T_last_current = last_inserted_.T_rk * current.T_rk.Inverse();
+  if (T_last_current.Translation().norm() >= config_.map.min_insert_distance_m ||
+      T_last_current.Rotation().Log().norm() * kRadToDeg >= config_.map.min_insert_rotation_deg) {
+    AddToMap(estimation::UndistortToReference(scan, T_rs_, trajectory, doppler_beta_), &map_);
+    last_inserted_ = current;
+  }
+  map_.RemoveFarPoints(current.T_rk.Inverse().Translation(), config_.map.max_distance_m);
+  timings_.map_s += Seconds(t0);
+  previous_ = current;
+  return out;
+}
+
+void Odometry::Bootstrap(const cloud::PointCloud& scan, estimation::CtIcpProblem* problem) {
+  // The first state's velocity is unknown, and the motion prior would hold the second state
+  // to the guess of zero. Fixed point on a constant velocity v: undistort both scans with v,
+  // register the second rigidly against the first (prior switched off), take v from the
+  // pose found, and repeat until v settles; then CT-ICP proper runs with the prior from
+  // there.
+  // The second scan must be undistorted too: registered raw, its sweep (v * 0.25 s across
+  // the scan at the radar's 4 Hz) pulls the pose short (600 m into the simulated 2021-08-05
+  // drive: 6.4 m/s raw, 9.7-9.9 undistorted, true 10.5).
+  TrajectoryState& previous = problem->previous;
+  const double dt = problem->initial.t_s - previous.t_s;
+  TrajectoryState second = problem->initial;
+  for (int pass = 0; pass < kBootstrapMaxPasses; ++pass) {
+    cloud::PointCloud rigid =
+        pass == 0 ? scan
+                  : estimation::UndistortToRobotFrame(
+                        scan, T_rs_, estimation::WnoaInterpolator(previous, second), doppler_beta_);
+    for (auto& p : rigid.points) p.dt_s = 0.0;
+    estimation::CtIcpProblem rigid_problem = *problem;
+    rigid_problem.scan = &rigid;
+    rigid_problem.map = &boot_map_;
+    if (pass > 0) rigid_problem.T_rs = SE3();  // already in the robot frame
+    rigid_problem.initial = second;
+    auto solved = bootstrap_icp_.Run(rigid_problem);
+    if (pass == 0) {
+      // From a standing guess, repetitive streets (facades, pilasters, tree rows) can pull
+      // the first registration a period backwards (the 2021-09-02 drive entering the
+      // 2021-08-05 window at 13 m/s started at -7 m/s). Also start at forward speeds, and
+      // keep the solution most points agree with under the running gates.
+      size_t best_matched = 0;
+      if (solved.ok()) {
+        auto lin = bootstrap_icp_.Linearize(rigid_problem, solved->state, config_.ct_icp.gates);
+        if (lin.ok()) best_matched = lin->num_matched;
+      }
+      for (double speed_mps : kBootstrapSpeedGuesses) {
+        estimation::Vector6d twist = estimation::Vector6d::Zero();
+        twist[0] = speed_mps;
+        rigid_problem.initial.T_rk =
+            SE3::Exp(dt * estimation::VarpiFromRobotTwist(twist)) * previous.T_rk;
+        auto alt = bootstrap_icp_.Run(rigid_problem);
+        if (!alt.ok()) continue;
+        auto lin = bootstrap_icp_.Linearize(rigid_problem, alt->state, config_.ct_icp.gates);
+        if (lin.ok() && lin->num_matched > best_matched) {
+          best_matched = lin->num_matched;
+          solved = std::move(alt);
+        }
+      }
+    }
+    if (!solved.ok()) break;
+    const Eigen::Matrix<double, 6, 1> w_old = second.w;
+    second = solved->state;
+    second.w = (second.T_rk * previous.T_rk.Inverse()).Log() / dt;
+    // Velocities the prior all but freezes (radar: vertical, roll, pitch) would keep
+    // whatever the bootstrap gives them for the whole run: they start at zero.
+    for (int d = 0; d < 6; ++d)
+      if (config_.ct_icp.qc_diag[d] < kFrozenQcRatio * config_.ct_icp.qc_diag.maxCoeff())
+        second.w[d] = 0.0;
+    previous.w = second.w;
+    const cloud::PointCloud first_undistorted = estimation::UndistortToReference(
+        first_scan_, T_rs_, estimation::WnoaInterpolator(previous, second), doppler_beta_);
+    map_.Clear();
+    AddToMap(first_undistorted, &map_);
+    boot_map_.Clear();
+    AddToMap(first_undistorted, &boot_map_);
+    problem->initial = second;
+    if (pass > 0 && (second.w - w_old).head<3>().norm() < kBootstrapSettled_mps) break;
+  }
+}
+
+}  // namespace whiteout::pipeline

@@ -1,0 +1,45 @@
+#include "core/pipeline/odometry_config.h"
+
+#include <string>
+
+namespace whiteout::pipeline {
+
+OdometryConfig OdometryConfig::Lidar() { return OdometryConfig{}; }
+
+OdometryConfig OdometryConfig::Radar() {
+  OdometryConfig c;
+  c.ct_icp = estimation::CtIcpConfig::Radar();
+  // Pairing distance 5 m needs 5 m voxels for the search; map density stays at 1 m.
+  c.map.voxel_size_m = 5.0;
+  c.map.min_point_spacing_m = 1.0;
+  c.map.max_points_per_voxel = 30;
+  c.map.max_distance_m = 120.0;
+  // Radar detections repeat in the sensor frame while standing still (and on walls parallel
+  // to the road): adding every such scan fills the map with copies that hold the next
+  // registrations at zero motion. Inserting at 0.5 m / 2 deg keyframes took a 1 km simulated
+  // window with two long stops from 44 % to 22 % drift.
+  c.map.min_insert_distance_m = 0.5;
+  c.map.min_insert_rotation_deg = 2.0;
+  return c;
+}
+
+Status ValidateOdometryConfig(const OdometryConfig& c) {
+  if (c.map.voxel_size_m <= 0.0) return Error{"map.voxel_size_m must be positive"};
+  if (c.map.max_points_per_voxel < 1) return Error{"map.max_points_per_voxel must be >= 1"};
+  if (c.map.max_distance_m <= c.map.voxel_size_m)
+    return Error{"map.max_distance_m must exceed map.voxel_size_m"};
+  if (c.map.min_insert_distance_m < 0.0 || c.map.min_insert_rotation_deg < 0.0)
+    return Error{"map.min_insert_distance_m and map.min_insert_rotation_deg must be >= 0"};
+  if (c.ct_icp.max_iterations < 1) return Error{"ct_icp.max_iterations must be >= 1"};
+  if (c.ct_icp.coarse_num_steps < 0 || c.ct_icp.coarse_stride < 1)
+    return Error{"ct_icp.coarse_num_steps must be >= 0 and ct_icp.coarse_stride >= 1"};
+  if (c.ct_icp.gates.max_pairing_dist_m > c.map.voxel_size_m + 1e-9)
+    return Error{"ct_icp.max_pairing_dist_m (" + std::to_string(c.ct_icp.gates.max_pairing_dist_m) +
+                 ") exceeds map.voxel_size_m (" + std::to_string(c.map.voxel_size_m) +
+                 "): neighbours beyond one voxel are never searched"};
+  for (int i = 0; i < 6; ++i)
+    if (!(c.ct_icp.qc_diag[i] > 0.0)) return Error{"ct_icp.qc_diag entries must be positive"};
+  return Ok{};
+}
+
+}  // namespace whiteout::pipeline

@@ -1,0 +1,41 @@
+// What the odometry stage is configured by: CT-ICP and the running map it registers
+// against. Defaults are the paper's configuration for each sensor (with the deviations
+// measured and explained where they are set).
+#pragma once
+
+#include "core/base/result.h"
+#include "core/estimation/ct_icp.h"
+
+namespace whiteout::pipeline {
+
+// The running map CT-ICP associates against, in the odometry frame. Nearest-neighbour
+// search covers one voxel around the query, so voxel_size_m bounds the association
+// distance; min_point_spacing_m is the map's density (the paper: lidar 0.3 m, radar 1 m).
+struct OdometryMapConfig {
+  double voxel_size_m = 1.0;
+  double min_point_spacing_m = 0.3;
+  int max_points_per_voxel = 20;
+  double max_distance_m = 100.0;  // voxels farther than this from the robot are dropped
+  // A scan joins the map only once the robot has moved this far (or turned this much)
+  // since the last scan that did, as a teach-and-repeat keyframe would; 0 adds every scan.
+  // While standing still, every scan would otherwise add its fresh noise detections until
+  // the voxels near the robot are full of them.
+  double min_insert_distance_m = 0.0;
+  double min_insert_rotation_deg = 0.0;
+};
+
+struct OdometryConfig {
+  estimation::CtIcpConfig ct_icp = estimation::CtIcpConfig::Lidar();
+  OdometryMapConfig map;
+  // Ablation switch: false treats every point as taken at its scan's stamp (no
+  // undistortion: rigid ICP with the motion prior), as a pipeline without CT-ICP would.
+  bool motion_compensation = true;
+
+  static OdometryConfig Lidar();
+  static OdometryConfig Radar();
+};
+
+// An error naming the offending field (e.g. "ct_icp.qc_diag entries must be positive").
+Status ValidateOdometryConfig(const OdometryConfig& config);
+
+}  // namespace whiteout::pipeline

@@ -1,0 +1,70 @@
+#include "core/pipeline/repeat.h"
+
+#include <chrono>
+#include <string>
+#include <utility>
+
+namespace whiteout::pipeline {
+
+using geometry::Matrix6d;
+
+Repeat::Repeat(Odometry odometry, std::unique_ptr<map::PoseGraph> map, Localizer localizer)
+    : odometry_(std::move(odometry)), map_(std::move(map)), localizer_(std::move(localizer)) {
+  const LocalizationConfig& lc = localizer_.config();
+  m_prime_ = map_->RunVertices(map::kTeachRun).front();
+  Matrix6d initial = Matrix6d::Zero();
+  initial.diagonal().head<3>().setConstant(lc.initial_sigma_m * lc.initial_sigma_m);
+  initial.diagonal().tail<3>().setConstant(lc.initial_sigma_rad * lc.initial_sigma_rad);
+  T_rprime_mprime_ = {geometry::SE3(), initial};
+}
+
+Result<Repeat> Repeat::Create(const OdometryConfig& odometry, const LocalizationConfig& config,
+                              map::PoseGraph map, const map::MapSensor& live) {
+  if (map.RunVertices(map::kTeachRun).empty())
+    return Error{"repeat: the map has no teach vertices"};
+  auto odom = Odometry::Create(odometry, live.T_robot_sensor);
+  if (!odom.ok()) return odom.error();
+  auto owned = std::make_unique<map::PoseGraph>(std::move(map));
+  auto localizer = Localizer::Create(config, *owned, live);
+  if (!localizer.ok()) return localizer.error();
+  return Repeat(std::move(*odom), std::move(owned), std::move(*localizer));
+}
+
+Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
+  auto out = odometry_.Push(std::move(features));
+  if (!out.ok()) return Error{"repeat: " + out.error().message};
+  RepeatFrame frame;
+  frame.odometry = out->estimate;
+  const OdometryEstimate& f = frame.odometry;
+  if (odometry_.num_scans() == 1)
+    since_rprime_.Reset(f);
+  else
+    since_rprime_.Add(f);
+  // The first scan is not motion compensated (its motion is unknown until the second): the
+  // first localization waits for a compensated one.
+  if (!localized_once_ && !f.registered) {
+    frame.localization.status = LocalizationStatus::kWaitingForMotion;
+    frame.localization.reason = odometry_.num_scans() == 1
+                                    ? "the first scan's motion is not known yet"
+                                    : "odometry did not register this scan";
+    return frame;
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  auto prior = map::FindClosestMapVertex(
+      *map_, m_prime_, map::Compose(since_rprime_.T_ra(), T_rprime_mprime_),
+      localizer_.config().prior);
+  if (!prior.ok()) return Error{"repeat: localization prior: " + prior.error().message};
+  frame.localization = localizer_.Localize(out->scan_r, prior->m, prior->T_rm_check,
+                                           /*search=*/!localized_once_);
+  localization_s_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  if (!frame.localization.localized()) return frame;
+  localized_once_ = true;
+  m_prime_ = prior->m;
+  T_rprime_mprime_ = frame.localization.T_rm;
+  since_rprime_.Reset(f);
+  ++num_localized_;
+  return frame;
+}
+
+}  // namespace whiteout::pipeline

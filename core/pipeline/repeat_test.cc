@@ -1,0 +1,134 @@
+#include "core/pipeline/repeat.h"
+
+#include <doctest/doctest.h>
+
+#include "core/pipeline/internal/yard_drive.h"
+#include "core/pipeline/teach.h"
+
+namespace whiteout::pipeline {
+namespace {
+
+using geometry::SE3;
+using internal::LidarYardDrive;
+using internal::RadarYardDrive;
+
+struct Taught {
+  internal::YardDrive drive;
+  map::PoseGraph map;
+};
+
+Taught TeachLidarMap() {
+  Taught t{LidarYardDrive(20, -12.0, -3.0, 0.1, 6.0, 0.1), {}};
+  TeachConfig config = TeachConfig::Lidar();
+  config.vertex.max_translation_m = 2.0;
+  auto teach = Teach::Create(OdometryConfig::Lidar(), config, {"lidar", t.drive.T_robot_sensor});
+  REQUIRE(teach.ok());
+  for (const auto& s : t.drive.scans) REQUIRE(teach->Push(s.features).ok());
+  t.map = teach->Snapshot();
+  return t;
+}
+
+// The truth T_rm of a live scan against map vertex m (both in yard coordinates).
+SE3 TrueT_rm(const Taught& t, const SE3& T_r_yard, map::VertexId m) {
+  const int64_t stamp = t.map.vertex(m).timestamp_us;
+  for (const auto& s : t.drive.scans)
+    if (s.features.stamp_us == stamp) return T_r_yard * s.T_r_yard.Inverse();
+  FAIL("no teach scan at the vertex's stamp");
+  return SE3();
+}
+
+TEST_CASE("repeat localizes every lidar scan after the first against the taught map") {
+  const Taught t = TeachLidarMap();
+  // The repeat drives the same path 0.4 m to the left and a little slower.
+  const auto live = LidarYardDrive(15, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
+  auto repeat = Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(), t.map,
+                               {"lidar", live.T_robot_sensor});
+  REQUIRE_MESSAGE(repeat.ok(), repeat.error().message);
+  for (size_t i = 0; i < live.scans.size(); ++i) {
+    auto f = repeat->Push(live.scans[i].features);
+    REQUIRE_MESSAGE(f.ok(), f.error().message);
+    const Localization& l = f->localization;
+    if (i == 0) {
+      CHECK(l.status == LocalizationStatus::kWaitingForMotion);
+      CHECK_FALSE(l.reason.empty());
+      continue;
+    }
+    CAPTURE(i);
+    REQUIRE_MESSAGE(l.localized(), l.reason);
+    CHECK(l.reason.empty());
+    CHECK(l.vertex_stamp_us == repeat->map().vertex(l.vertex).timestamp_us);
+    const SE3 truth = TrueT_rm(t, live.scans[i].T_r_yard, l.vertex);
+    CHECK(internal::TranslationError(l.T_rm.T, truth) < 0.02);
+    CHECK(internal::RotationError(l.T_rm.T, truth) < 0.002);
+    CHECK(l.T_rm.covariance.allFinite());
+    CHECK(l.T_rm.covariance.diagonal().minCoeff() > 0.0);
+    // The Boreas convention: T_s1_s2 = T_s1_r T_rm^-1 T_r_s2 (same sensor both ends here).
+    const SE3 expected = live.T_robot_sensor.Inverse() * l.T_rm.T.Inverse() * live.T_robot_sensor;
+    CHECK(internal::TranslationError(l.T_s1_s2, expected) < 1e-9);
+  }
+  CHECK(repeat->num_localized() == live.scans.size() - 1);
+}
+
+TEST_CASE("radar-to-radar and radar-to-lidar repeats localize in the plane") {
+  const Taught lidar = TeachLidarMap();
+  const auto radar_teach = RadarYardDrive(10, -12.0, -3.0, 0.1, 6.0, 0.1);
+  auto teach = Teach::Create(OdometryConfig::Radar(), TeachConfig::Radar(),
+                             {"radar", radar_teach.T_robot_sensor});
+  REQUIRE(teach.ok());
+  for (const auto& s : radar_teach.scans) REQUIRE(teach->Push(s.features).ok());
+  const map::PoseGraph radar_map = teach->Snapshot();
+  const auto live = RadarYardDrive(8, -11.9, -2.7, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
+  struct Case {
+    const char* name;
+    const map::PoseGraph* map;
+    LocalizationConfig config;
+  };
+  for (const Case& c : {Case{"radar-to-radar", &radar_map, LocalizationConfig::RadarToRadar()},
+                        Case{"radar-to-lidar", &lidar.map, LocalizationConfig::RadarToLidar()}}) {
+    CAPTURE(c.name);
+    auto repeat = Repeat::Create(OdometryConfig::Radar(), c.config, *c.map,
+                                 {"radar", live.T_robot_sensor});
+    REQUIRE_MESSAGE(repeat.ok(), repeat.error().message);
+    size_t localized = 0;
+    for (const auto& s : live.scans) {
+      auto f = repeat->Push(s.features);
+      REQUIRE_MESSAGE(f.ok(), f.error().message);
+      if (f->localization.localized()) ++localized;
+    }
+    CHECK(localized >= live.scans.size() - 2);
+  }
+}
+
+TEST_CASE("repeat refuses maps it cannot use and scans out of order") {
+  const Taught t = TeachLidarMap();
+  map::PoseGraph no_sensor;
+  no_sensor.AddVertex(map::kTeachRun, 1);
+  CHECK_FALSE(Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(),
+                             no_sensor, {"lidar", SE3()}).ok());
+  map::PoseGraph radar_map = t.map;
+  radar_map.SetSensor({"radar", SE3()});
+  auto lidar_on_radar = Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(),
+                                       radar_map, {"lidar", SE3()});
+  REQUIRE_FALSE(lidar_on_radar.ok());
+  CHECK(lidar_on_radar.error().message.find("radar map") != std::string::npos);
+  CHECK_FALSE(LocalizationConfig::For("lidar", "radar").ok());
+  CHECK(Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(), map::PoseGraph{},
+                       {"lidar", SE3()}).error().message.find("no teach vertices") !=
+        std::string::npos);
+
+  auto repeat = Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(), t.map,
+                               {"lidar", t.drive.T_robot_sensor});
+  REQUIRE(repeat.ok());
+  REQUIRE(repeat->Push(t.drive.scans[0].features).ok());
+  REQUIRE(repeat->Push(t.drive.scans[1].features).ok());
+  auto twice = repeat->Push(t.drive.scans[1].features);
+  REQUIRE_FALSE(twice.ok());
+  CHECK(twice.error().message.find("out of order or repeated") != std::string::npos);
+  CHECK(repeat->odometry().num_scans() == 2);
+  auto next = repeat->Push(t.drive.scans[2].features);
+  REQUIRE(next.ok());
+  CHECK(next->localization.localized());
+}
+
+}  // namespace
+}  // namespace whiteout::pipeline

@@ -1,0 +1,73 @@
+// Teach (paper, Sec. III-A), one scan at a time: odometry over the teach drive builds the
+// topometric map. A vertex is added when the robot has moved 10 m or turned 30 deg from the
+// latest one; the edge between them is the odometry T_{k+1,k} with its covariance
+// compounded scan by scan, and each vertex keeps the last 3 motion-compensated scans in its
+// frame as its submap.
+//
+//   auto teach = pipeline::Teach::Create(OdometryConfig::Lidar(), TeachConfig::Lidar(),
+//                                        {"lidar", T_robot_lidar});
+//   for each scan:  teach->Push(std::move(features));
+//   teach->Save("map");  // at any moment: the graph so far, saved whole or not at all
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "core/base/result.h"
+#include "core/cloud/point_cloud.h"
+#include "core/map/pose_graph.h"
+#include "core/map/submap.h"
+#include "core/map/vertex_policy.h"
+#include "core/pipeline/odometry.h"
+#include "core/pipeline/odometry_since.h"
+
+namespace whiteout::pipeline {
+
+struct TeachConfig {
+  map::VertexPolicyConfig vertex;
+  map::SubmapConfig submap;
+
+  static TeachConfig Lidar();  // submaps at the lidar preprocessing's 0.3 m voxel
+  static TeachConfig Radar();  // submaps at the radar odometry map's 1 m density
+};
+
+struct TeachFrame {
+  OdometryEstimate odometry;
+  map::VertexId vertex = 0;  // the latest vertex after this scan
+  bool new_vertex = false;   // this scan created it
+};
+
+class Teach {
+ public:
+  // `sensor` names the map's sensor ("lidar" or "radar") and its extrinsic, which is also
+  // the odometry's.
+  static Result<Teach> Create(const OdometryConfig& odometry, const TeachConfig& config,
+                              map::MapSensor sensor);
+
+  // Odometry on the scan (its errors leave the state unchanged), then the graph grows.
+  Result<TeachFrame> Push(cloud::PointCloud features);
+
+  // The map so far: vertex 0's submap, still collecting its first scans, is built from what
+  // has arrived. Empty until the first scan.
+  map::PoseGraph Snapshot() const;
+  // Snapshot() saved through map::SaveMap (staged: whole or not at all).
+  Status Save(const std::filesystem::path& dir) const;
+
+  const Odometry& odometry() const { return odometry_; }
+  const map::PoseGraph& graph() const { return graph_; }  // vertex 0's submap may be pending
+
+ private:
+  Teach(Odometry odometry, const TeachConfig& config, map::MapSensor sensor);
+  void FinishFirstSubmap();
+
+  Odometry odometry_;
+  TeachConfig config_;
+  map::VertexPolicy policy_;
+  map::SubmapAccumulator scans_;
+  map::PoseGraph graph_;
+  map::VertexId k_ = 0;
+  OdometrySince since_k_;  // T_rk: the live frame relative to the latest vertex k
+  bool first_submap_pending_ = false;
+};
+
+}  // namespace whiteout::pipeline
