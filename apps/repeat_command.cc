@@ -6,10 +6,12 @@
 
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "apps/cli_args.h"
 #include "apps/runner/repeat_runner.h"
+#include "core/base/atomic_file.h"
 #include "core/map/map_io.h"
 #include "eval/localization_file.h"
 #include "sensors/sequence/boreas_folder.h"
@@ -22,6 +24,7 @@ int RunRepeatCommand(int argc, char** argv) {
       {"map", true, true, "map directory written by `whiteout teach`"},
       {"sensor", true, true, "lidar | radar: the live sensor"},
       {"out", true, true, "localization file to write (Boreas format, <sequence>.txt)"},
+      {"config", true, false, "YAML file overriding the defaults (odometry sections, localization)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -47,9 +50,11 @@ int RunRepeatCommand(int argc, char** argv) {
                *args->Get("map"));
     return 1;
   }
-  auto config = runner::RepeatRunConfig::For(
+  std::optional<std::filesystem::path> config_path;
+  if (auto c = args->Get("config")) config_path = *c;
+  auto config = runner::LoadRepeatConfig(
       sensor_name == "lidar" ? sensors::Sensor::kLidar : sensors::Sensor::kRadar,
-      graph->sensor()->name);
+      graph->sensor()->name, config_path);
   if (!config.ok()) {
     fmt::print(stderr, "repeat: {}\n", config.error().message);
     return 2;
@@ -68,9 +73,18 @@ int RunRepeatCommand(int argc, char** argv) {
     fmt::print(stderr, "repeat: {}\n", result.error().message);
     return 1;
   }
+  // Every frame's fate: localized, or one count per reason it was not.
+  std::string summary = fmt::format(
+      "{}-to-{}: {} of {} frames localized ({:.1f} ms a frame)", sensor_name,
+      graph->sensor()->name, result->num_localized, result->num_frames,
+      1e3 * result->seconds_localization / std::max<size_t>(1, result->num_frames));
+  std::map<std::string, size_t> not_localized;
+  for (const pipeline::Localization& l : result->localizations)
+    if (!l.localized()) ++not_localized[pipeline::LocalizationStatusName(l.status)];
+  for (const auto& [status, n] : not_localized) summary += fmt::format("; {} {}", n, status);
   if (result->estimates.empty()) {
-    fmt::print(stderr, "repeat: no frame of {} localized against {}\n", (*seq)->Name(),
-               *args->Get("map"));
+    fmt::print(stderr, "{}\nrepeat: no frame of {} localized against {}; nothing written\n",
+               summary, (*seq)->Name(), *args->Get("map"));
     return 1;
   }
   const std::filesystem::path out = *args->Get("out");
@@ -78,15 +92,13 @@ int RunRepeatCommand(int argc, char** argv) {
     fmt::print(stderr, "repeat: {}\n", s.error().message);
     return 1;
   }
-  fmt::print("{}-to-{}: {} of {} frames localized ({:.1f} ms a frame)", sensor_name,
-             graph->sensor()->name, result->num_localized, result->num_frames,
-             1e3 * result->seconds_localization / std::max<size_t>(1, result->num_frames));
-  // Why the others were not: one count per status.
-  std::map<std::string, size_t> not_localized;
-  for (const pipeline::Localization& l : result->localizations)
-    if (!l.localized()) ++not_localized[pipeline::LocalizationStatusName(l.status)];
-  for (const auto& [status, n] : not_localized) fmt::print("; {} {}", n, status);
-  fmt::print("\nwrote {}\n", out.string());
+  std::filesystem::path config_out = out;
+  config_out.replace_extension(".config.yaml");
+  if (Status s = WriteFileAtomically(config_out, runner::RepeatConfigYaml(*config)); !s.ok()) {
+    fmt::print(stderr, "repeat: {}\n", s.error().message);
+    return 1;
+  }
+  fmt::print("{}\nwrote {} and {}\n", summary, out.string(), config_out.string());
   return 0;
 }
 

@@ -1,6 +1,12 @@
 #include <doctest/doctest.h>
 #include <fmt/core.h>
 
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
 #include "apps/runner/repeat_runner.h"
 #include "apps/runner/teach_runner.h"
 #include "core/map/map_io.h"
@@ -74,10 +80,31 @@ map::PoseGraph TeachAndReload(const sim::SimulatedSequence& seq, Sensor sensor,
   return std::move(*loaded);
 }
 
+// Percentiles of what the acceptance tests measured over the frames that reached them.
+std::string Spread(const runner::RepeatResult& r, double pipeline::Localization::*field) {
+  std::vector<double> v;
+  for (const auto& l : r.localizations)
+    if (!std::isnan(l.*field)) v.push_back(l.*field);
+  if (v.empty()) return "-";
+  std::sort(v.begin(), v.end());
+  auto at = [&](double q) { return v[static_cast<size_t>(q * (v.size() - 1))]; };
+  return fmt::format("p5 {:.3g} p50 {:.3g} p95 {:.3g} max {:.3g}", at(0.05), at(0.5), at(0.95),
+                     v.back());
+}
+
 void Report(const char* what, const runner::RepeatResult& r, const eval::LocalizationResult& s) {
   fmt::print("{}: {} of {} frames localized; RMSE lateral {:.3f} m, longitudinal {:.3f} m, "
-             "heading {:.3f} deg\n",
-             what, r.num_localized, r.num_frames, s.rmse[0], s.rmse[1], s.rmse[5]);
+             "heading {:.3f} deg; consistency {:.2f}\n",
+             what, r.num_localized, r.num_frames, s.rmse[0], s.rmse[1], s.rmse[5],
+             s.consistency.value_or(-1.0));
+  std::map<std::string, int> statuses;
+  for (const auto& l : r.localizations) ++statuses[pipeline::LocalizationStatusName(l.status)];
+  for (const auto& [name, n] : statuses) fmt::print("  {}: {}\n", name, n);
+  fmt::print("  matched {}\n  structure matched {}\n  weakest sigma m {}\n  prior chi2 {}\n",
+             Spread(r, &pipeline::Localization::matched_fraction),
+             Spread(r, &pipeline::Localization::structure_matched_fraction),
+             Spread(r, &pipeline::Localization::weakest_sigma_m),
+             Spread(r, &pipeline::Localization::prior_chi2));
 }
 
 TEST_CASE("teach and repeat: lidar-to-lidar, radar-to-radar and radar-to-lidar localize") {

@@ -3,7 +3,7 @@
 // scan at a time, and each frame's latency is printed: from its arrival to the pose (and,
 // with --map, the localization) being available.
 //
-//   bazel run -c opt //apps/examples:realtime_node -- --sequence DIR --sensor lidar \
+//   bazel run -c opt //apps/examples:realtime_node -- --sequence DIR --sensor lidar
 //       [--map MAP_DIR] [--speed 1.0] [--max-frames N] [--latency-csv FILE]
 //
 // In a ROS 2 node, OnScan would be the subscription callback and the printed line a

@@ -79,9 +79,16 @@ cc_library(
 # Repeat over a sequence: frames preprocessed and pushed into core/pipeline's Repeat.
 cc_library(
     name = "repeat_runner",
-    srcs = ["repeat_runner.cc"],
-    hdrs = ["repeat_runner.h"],
+    srcs = [
+        "repeat_config.cc",
+        "repeat_runner.cc",
+    ],
+    hdrs = [
+        "repeat_config.h",
+        "repeat_runner.h",
+    ],
     deps = [
+        ":config_yaml",
         ":odometry_runner",
         "//core/map",
         "//core/pipeline",

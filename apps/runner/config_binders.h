@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <string>
 
+#include "core/pipeline/localizer.h"
 #include "core/pipeline/odometry_config.h"
 #include "core/estimation/ct_icp.h"
 #include "sensors/lidar/lidar_preprocess_config.h"
@@ -94,6 +95,36 @@ void BindFields(V& v, pipeline::OdometryMapConfig& c) {
 template <class V>
 void BindFields(V& v, pipeline::OdometryConfig& c) {
   v("motion_compensation", c.motion_compensation);
+}
+
+// The repeat's localization: acceptance, loss and search (section `localization`).
+template <class V>
+void BindFields(V& v, pipeline::LocalizationConfig& c) {
+  v("max_pairing_dist_m", c.icp.gates.max_pairing_dist_m);
+  v("max_planar_dist_m", c.icp.gates.max_planar_dist_m);
+  std::string loss = LossName(c.icp.loss.kind);
+  v("loss", loss);
+  if (!ParseLossName(loss, &c.icp.loss.kind))
+    v.Invalid("loss", "'" + loss + "' is not one of l2, huber, cauchy, geman_mcclure, truncated");
+  v("loss_k", c.icp.loss.k);
+  v("max_iterations", c.icp.max_iterations);
+  v("map_voxel_size_m", c.map_voxel_size_m);
+  v("min_matched_fraction", c.min_matched_fraction);
+  v("min_structure_matched_fraction", c.min_structure_matched_fraction);
+  v("max_weakest_sigma_m", c.max_weakest_sigma_m);
+  v("max_prior_chi2", c.max_prior_chi2);
+  v("max_vertex_distance_m", c.max_vertex_distance_m);
+  v("lost_after_s", c.lost_after_s);
+  v("max_search_offsets", c.max_search_offsets);
+  v("prior_search_window", c.prior.search_window);
+  v("radar_max_elevation_rad", c.max_elevation_rad);
+  v("radar_max_normal_z", c.max_normal_z);
+  v("initial_sigma_m", c.initial_sigma_m);
+  v("initial_sigma_rad", c.initial_sigma_rad);
+  v("initial_max_pairing_dist_m", c.initial_gates.max_pairing_dist_m);
+  v("initial_max_planar_dist_m", c.initial_gates.max_planar_dist_m);
+  v("initial_offsets", c.initial_offsets);
+  v("initial_offset_step_m", c.initial_offset_step_m);
 }
 
 }  // namespace whiteout::runner

@@ -47,17 +47,21 @@ namespace {
 auto Binder = [](auto& v, auto& config) { BindFields(v, config); };
 }  // namespace
 
+void ReadOdometrySections(ConfigDocument& doc, OdometryRunConfig& c) {
+  doc.Read("lidar_preprocess", c.lidar, Binder);
+  doc.Read("radar_detect", c.radar, Binder);
+  doc.Read("ct_icp", c.odometry.ct_icp, Binder);
+  doc.Read("map", c.odometry.map, Binder);
+  doc.Read("odometry", c.odometry, Binder);
+}
+
 Result<OdometryRunConfig> LoadOdometryConfig(sensors::Sensor sensor,
                                              const std::optional<std::filesystem::path>& yaml) {
   OdometryRunConfig c = OdometryRunConfig::For(sensor);
   if (yaml) {
     auto doc = ConfigDocument::Load(*yaml);
     if (!doc.ok()) return doc.error();
-    doc->Read("lidar_preprocess", c.lidar, Binder);
-    doc->Read("radar_detect", c.radar, Binder);
-    doc->Read("ct_icp", c.odometry.ct_icp, Binder);
-    doc->Read("map", c.odometry.map, Binder);
-    doc->Read("odometry", c.odometry, Binder);
+    ReadOdometrySections(*doc, c);
     const Status s = doc->Finish();
     if (!s.ok()) return s.error();
   }
@@ -67,8 +71,7 @@ Result<OdometryRunConfig> LoadOdometryConfig(sensors::Sensor sensor,
   return c;
 }
 
-std::string OdometryConfigYaml(const OdometryRunConfig& c) {
-  EffectiveConfig eff;
+void AddOdometrySections(EffectiveConfig& eff, const OdometryRunConfig& c) {
   if (c.sensor == sensors::Sensor::kLidar)
     eff.Add("lidar_preprocess", c.lidar, Binder);
   else
@@ -76,6 +79,11 @@ std::string OdometryConfigYaml(const OdometryRunConfig& c) {
   eff.Add("ct_icp", c.odometry.ct_icp, Binder);
   eff.Add("map", c.odometry.map, Binder);
   eff.Add("odometry", c.odometry, Binder);
+}
+
+std::string OdometryConfigYaml(const OdometryRunConfig& c) {
+  EffectiveConfig eff;
+  AddOdometrySections(eff, c);
   return eff.ToYaml();
 }
 

@@ -33,4 +33,10 @@ Result<OdometryRunConfig> LoadOdometryConfig(sensors::Sensor sensor,
 // The effective configuration as YAML (same sections), as written next to results.
 std::string OdometryConfigYaml(const OdometryRunConfig& config);
 
+class ConfigDocument;
+class EffectiveConfig;
+// The odometry's sections of a configuration document, for commands that read more.
+void ReadOdometrySections(ConfigDocument& doc, OdometryRunConfig& config);
+void AddOdometrySections(EffectiveConfig& eff, const OdometryRunConfig& config);
+
 }  // namespace whiteout::runner

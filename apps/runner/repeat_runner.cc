@@ -1,15 +1,10 @@
 #include "apps/runner/repeat_runner.h"
 
+#include <Eigen/LU>
 #include <string>
 #include <utility>
 
 namespace whiteout::runner {
-
-Result<RepeatRunConfig> RepeatRunConfig::For(sensors::Sensor live, const std::string& map_sensor) {
-  auto localization = pipeline::LocalizationConfig::For(SensorName(live), map_sensor);
-  if (!localization.ok()) return localization.error();
-  return RepeatRunConfig{OdometryRunConfig::For(live), *localization};
-}
 
 Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGraph& map,
                                const RepeatRunConfig& config, const ProgressCallback& progress) {
@@ -36,12 +31,20 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
       eval::LocalizationEstimate e;
       e.t_test_us = frame->odometry.stamp_us;
       e.t_ref_us = loc.vertex_stamp_us;
-      e.T_s1_s2 = loc.T_s1_s2;
+      e.T_s1_s2 = loc.T_s1_s2.T;
+      // The devkit's information matrix, where the covariance can be inverted.
+      const geometry::Matrix6d info = loc.T_s1_s2.covariance.inverse();
+      if (info.allFinite()) e.information = 0.5 * (info + info.transpose());
       out.estimates.push_back(e);
     }
     out.localizations.push_back(loc);
     if (progress) progress({i + 1, *end});
   }
+  // The file carries information matrices for all estimates or for none.
+  bool all_information = true;
+  for (const auto& e : out.estimates) all_information = all_information && e.information;
+  if (!all_information)
+    for (auto& e : out.estimates) e.information.reset();
   out.num_frames = *end;
   out.num_localized = repeat->num_localized();
   out.seconds_localization = repeat->localization_seconds();

@@ -9,6 +9,7 @@
 
 #include "apps/runner/odometry_config.h"
 #include "apps/runner/odometry_runner.h"
+#include "apps/runner/repeat_config.h"
 #include "core/base/result.h"
 #include "core/map/pose_graph.h"
 #include "core/pipeline/localizer.h"
@@ -17,14 +18,6 @@
 #include "sensors/sequence/sequence.h"
 
 namespace whiteout::runner {
-
-struct RepeatRunConfig {
-  OdometryRunConfig odometry;
-  pipeline::LocalizationConfig localization;
-
-  // The pipeline for a live sensor against a map built by `map_sensor`.
-  static Result<RepeatRunConfig> For(sensors::Sensor live, const std::string& map_sensor);
-};
 
 struct RepeatResult {
   std::vector<eval::LocalizationEstimate> estimates;  // one per localized live frame

@@ -35,6 +35,8 @@ Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachRunConfig&
     out.odometry.frames.push_back(frame->odometry);
     if (progress) progress({i + 1, *end});
   }
+  if (Status registered = teach->CheckRegistered(); !registered.ok())
+    return Error{seq.Name() + ": " + registered.error().message + "; no map"};
   out.graph = teach->Snapshot();
   Summarize(teach->odometry(), features, &out.odometry);
   return out;

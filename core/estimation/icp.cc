@@ -97,6 +97,7 @@ Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3
                    std::to_string(config.min_matched_points) + ")"};
     result.rmse_m = std::sqrt(acc.sq_dist / static_cast<double>(acc.matched));
 
+    result.measurement_information = acc.ne.H;
     NormalEquations<6> ne = acc.ne;
     if (prior) {
       const PosePriorError pe = EvaluatePosePrior(prior->T_check, T);

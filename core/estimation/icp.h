@@ -51,6 +51,10 @@ struct IcpResult {
   size_t num_matched = 0;  // in the last iteration
   double matched_fraction = 0.0;
   double rmse_m = 0.0;  // of matched point-to-point distances, last iteration
+  // Gauss-Newton Hessian of the measurement terms alone (robust weights included, prior
+  // excluded) at the last iteration, under the left perturbation of T_ts: what the points
+  // say about each direction (degeneracy tests).
+  geometry::Matrix6d measurement_information = geometry::Matrix6d::Zero();
 };
 
 Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3d> source,

@@ -35,6 +35,7 @@ cc_library(
         "//core/geometry",
         "//core/map",
         "@eigen",
+        "@fmt",
     ],
 )
 

@@ -1,6 +1,11 @@
 #include "core/pipeline/localizer.h"
 
 #include <algorithm>
+#include <fmt/core.h>
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <cmath>
 #include <string>
 
 #include "core/pipeline/radar_plane.h"
@@ -10,8 +15,25 @@ namespace whiteout::pipeline {
 using geometry::Matrix6d;
 using geometry::SE3;
 
-LocalizationConfig LocalizationConfig::LidarToLidar() {
+namespace {
+
+// Acceptance and loss settings every pipeline shares.
+LocalizationConfig Common() {
   LocalizationConfig c;
+  // Vertices are 10 m apart along the route (VertexPolicyConfig): a robot on the route is
+  // within ~5 m of one; beyond twice the spacing it has left the mapped route.
+  c.max_vertex_distance_m = 20.0;
+  // Lost after 2 s without a localization (20 lidar sweeps, 8 radar scans): search again.
+  c.lost_after_s = 2.0;
+  return c;
+}
+
+}  // namespace
+
+LocalizationConfig LocalizationConfig::LidarToLidar() {
+  LocalizationConfig c = Common();
+  // The 99.9 % quantile of the chi-square distribution with 6 degrees of freedom.
+  c.max_prior_chi2 = 22.46;
   c.icp.residual = estimation::IcpResidual::kPointToPlane;
   c.icp.gates = {1.0, 0.3};
   c.icp.initial_gates = {1.0, 0.3};
@@ -21,7 +43,9 @@ LocalizationConfig LocalizationConfig::LidarToLidar() {
 }
 
 LocalizationConfig LocalizationConfig::RadarToRadar() {
-  LocalizationConfig c;
+  LocalizationConfig c = Common();
+  // The 99.9 % quantile of the chi-square distribution with 3 degrees of freedom (x, y, yaw).
+  c.max_prior_chi2 = 16.27;
   c.icp.residual = estimation::IcpResidual::kPointToPoint;
   c.icp.planar_motion = true;
   c.icp.loss = estimation::RobustLoss::Cauchy(0.5);
@@ -52,6 +76,24 @@ Result<LocalizationConfig> LocalizationConfig::For(const std::string& live,
                " map (lidar-to-lidar, radar-to-radar, radar-to-lidar)"};
 }
 
+Status ValidateLocalizationConfig(const LocalizationConfig& c) {
+  if (!(c.map_voxel_size_m > 0.0)) return Error{"localization.map_voxel_size_m must be positive"};
+  if (!(c.min_matched_fraction >= 0.0 && c.min_matched_fraction <= 1.0))
+    return Error{"localization.min_matched_fraction must lie in [0, 1]"};
+  if (c.initial_offsets < 0 || c.max_search_offsets < 0)
+    return Error{"localization.initial_offsets and max_search_offsets must be >= 0"};
+  if (!(c.icp.gates.max_pairing_dist_m > 0.0) || !(c.initial_gates.max_pairing_dist_m > 0.0))
+    return Error{"localization: pairing distances must be positive"};
+  if (!(c.initial_sigma_m > 0.0) || !(c.initial_sigma_rad > 0.0))
+    return Error{"localization.initial_sigma_m and initial_sigma_rad must be positive"};
+  if (!(c.max_weakest_sigma_m > 0.0) || !(c.max_prior_chi2 > 0.0) ||
+      !(c.max_vertex_distance_m > 0.0) || !(c.lost_after_s > 0.0))
+    return Error{"localization: max_weakest_sigma_m, max_prior_chi2, max_vertex_distance_m and "
+                 "lost_after_s must be positive"};
+  if (c.icp.max_iterations < 1) return Error{"localization.max_iterations must be >= 1"};
+  return Ok{};
+}
+
 const char* LocalizationStatusName(LocalizationStatus status) {
   switch (status) {
     case LocalizationStatus::kLocalized: return "localized";
@@ -59,6 +101,9 @@ const char* LocalizationStatusName(LocalizationStatus status) {
     case LocalizationStatus::kNoData: return "no data";
     case LocalizationStatus::kNotConverged: return "not converged";
     case LocalizationStatus::kTooFewMatches: return "too few matches";
+    case LocalizationStatus::kDegenerate: return "degenerate";
+    case LocalizationStatus::kDisagreesWithPrior: return "disagrees with the prior";
+    case LocalizationStatus::kNoVertexNear: return "no vertex near";
   }
   return "unknown";
 }
@@ -82,6 +127,71 @@ std::unique_ptr<cloud::VoxelHashMap> MakeGrid(const cloud::PointCloud& points, d
 }
 
 Matrix6d Symmetric(const Matrix6d& m) { return 0.5 * (m + m.transpose()); }
+
+// The dimensions ICP estimates: x, y, yaw in the plane, all six otherwise.
+std::vector<int> FreeDims(bool planar) {
+  return planar ? std::vector<int>{0, 1, 5} : std::vector<int>{0, 1, 2, 3, 4, 5};
+}
+
+Eigen::MatrixXd Block(const Matrix6d& m, const std::vector<int>& rows,
+                      const std::vector<int>& cols) {
+  Eigen::MatrixXd out(rows.size(), cols.size());
+  for (size_t r = 0; r < rows.size(); ++r)
+    for (size_t c = 0; c < cols.size(); ++c) out(r, c) = m(rows[r], cols[c]);
+  return out;
+}
+
+// 1-sigma of the pose's weakest horizontal direction from the measurement information alone:
+// the translation's information with the free rotations marginalized out (Schur complement),
+// restricted to x and y.
+double WeakestHorizontalSigma(const Matrix6d& info, bool planar) {
+  const std::vector<int> trans = planar ? std::vector<int>{0, 1} : std::vector<int>{0, 1, 2};
+  const std::vector<int> rot = planar ? std::vector<int>{5} : std::vector<int>{3, 4, 5};
+  const Eigen::MatrixXd Htt = Block(info, trans, trans);
+  const Eigen::MatrixXd Htr = Block(info, trans, rot);
+  const Eigen::MatrixXd Hrr = Block(info, rot, rot);
+  Eigen::LDLT<Eigen::MatrixXd> rr(Hrr);
+  if (rr.info() != Eigen::Success || !(Hrr.diagonal().minCoeff() > 0.0))
+    return std::numeric_limits<double>::infinity();
+  const Eigen::MatrixXd marginal = Htt - Htr * rr.solve(Htr.transpose());
+  const Eigen::Matrix2d horizontal = marginal.topLeftCorner(2, 2);
+  const double lmin = Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(horizontal).eigenvalues()[0];
+  return lmin > 0.0 ? 1.0 / std::sqrt(lmin) : std::numeric_limits<double>::infinity();
+}
+
+// Upright structure: a normal within 30 deg of horizontal (|n_z| < sin 30 deg).
+constexpr float kMaxStructureNormalZ = 0.5f;
+
+// The fraction of the scan's upright-structure points (robot frame normals) that find a map
+// point within the gates at T_mr; NaN when the scan has no normals.
+double StructureMatchedFraction(const cloud::PointCloud& scan_r, const SE3& T_mr,
+                                const cloud::VoxelHashMap& target,
+                                const estimation::AssociationGates& gates) {
+  size_t structure = 0, matched = 0;
+  const Eigen::Matrix3f C = T_mr.Rotation().Matrix().cast<float>();
+  const Eigen::Vector3f t = T_mr.Translation().cast<float>();
+  for (const cloud::CloudPoint& p : scan_r.points) {
+    if (p.normal.squaredNorm() < 0.5f || std::abs(p.normal.z()) >= kMaxStructureNormalZ) continue;
+    ++structure;
+    const Eigen::Vector3f q = C * p.position + t;
+    const auto nn = target.Nearest(q, static_cast<float>(gates.max_pairing_dist_m));
+    if (nn.point == nullptr) continue;
+    if (std::abs(nn.point->normal.dot(nn.point->position - q)) > gates.max_planar_dist_m) continue;
+    ++matched;
+  }
+  if (structure == 0) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(matched) / static_cast<double>(structure);
+}
+
+// Squared Mahalanobis distance of T from the prior T_check (left perturbation), free dims.
+double PriorChi2(const SE3& T, const estimation::PosePrior& prior, bool planar) {
+  const geometry::Vector6d e = (T * prior.T_check.Inverse()).Log();
+  const std::vector<int> dims = FreeDims(planar);
+  Eigen::VectorXd ef(dims.size());
+  for (size_t i = 0; i < dims.size(); ++i) ef[i] = e[dims[i]];
+  const Eigen::MatrixXd P = Block(prior.covariance, dims, dims);
+  return ef.dot(P.ldlt().solve(ef));
+}
 
 }  // namespace
 
@@ -118,15 +228,14 @@ Result<Localizer> Localizer::Create(const LocalizationConfig& config, const map:
                  " map"};
   if (live.name != "lidar" && live.name != "radar")
     return Error{"repeat: the live sensor must be lidar or radar, not '" + live.name + "'"};
-  if (!(config.map_voxel_size_m > 0.0) || !(config.min_matched_fraction >= 0.0) ||
-      !(config.min_matched_fraction <= 1.0) || config.initial_offsets < 0)
-    return Error{"repeat: localization needs map_voxel_size_m > 0, min_matched_fraction in "
-                 "[0, 1] and initial_offsets >= 0"};
+  if (Status valid = ValidateLocalizationConfig(config); !valid.ok())
+    return Error{"repeat: " + valid.error().message};
   return Localizer(config, map, live);
 }
 
 Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId m,
-                                 const map::UncertainTransform& T_rm_check, bool search) {
+                                 const map::UncertainTransform& T_rm_check, bool search,
+                                 int search_offsets) {
   const LocalizationConfig& lc = config_;
   Localization out;
   out.vertex = m;
@@ -164,7 +273,7 @@ Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId 
     // barely slides along facades: start from offsets along the robot's heading, each
     // widely gated first and then regularly, and keep the one most points agree with.
     const cloud::VoxelHashMap& regular = flatten_ ? target : grids_.For(m);
-    for (int k = -lc.initial_offsets; k <= lc.initial_offsets; ++k) {
+    for (int k = -search_offsets; k <= search_offsets; ++k) {
       const SE3 shift(geometry::SO3(), Eigen::Vector3d(k * lc.initial_offset_step_m, 0, 0));
       auto wide = estimation::RunIcp(wide_icp_, source_, target, T_mr_check.T * shift, &pose_prior);
       if (!wide.ok()) continue;
@@ -186,9 +295,52 @@ Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId 
                  std::to_string(static_cast<int>(100 * lc.min_matched_fraction + 0.5)) + " %";
     return out;
   }
+  if (!flatten_ && lc.icp.residual == estimation::IcpResidual::kPointToPlane) {
+    const cloud::VoxelHashMap& regular = search ? grids_.For(m) : target;
+    out.structure_matched_fraction =
+        StructureMatchedFraction(scan_r, solved->T_ts, regular, lc.icp.gates);
+    if (!(out.structure_matched_fraction >= lc.min_structure_matched_fraction)) {
+      out.status = LocalizationStatus::kTooFewMatches;
+      out.reason = std::isnan(out.structure_matched_fraction)
+                       ? std::string("the scan has no points on upright structure")
+                       : fmt::format("{:.0f} % of the points on upright structure matched; the "
+                                     "acceptance test asks {:.0f} %",
+                                     100 * out.structure_matched_fraction,
+                                     100 * lc.min_structure_matched_fraction);
+      return out;
+    }
+  }
+  out.weakest_sigma_m = WeakestHorizontalSigma(solved->measurement_information, lc.icp.planar_motion);
+  if (out.weakest_sigma_m > lc.max_weakest_sigma_m) {
+    out.status = LocalizationStatus::kDegenerate;
+    out.reason = fmt::format("the points pin the weakest horizontal direction to {:.2f} m "
+                             "(1 sigma); the acceptance test asks {:.2f} m",
+                             out.weakest_sigma_m, lc.max_weakest_sigma_m);
+    return out;
+  }
+  out.prior_chi2 = PriorChi2(solved->T_ts, pose_prior, lc.icp.planar_motion);
+  if (out.prior_chi2 > lc.max_prior_chi2) {
+    out.status = LocalizationStatus::kDisagreesWithPrior;
+    out.reason = fmt::format("the result is {:.1f} (squared Mahalanobis) from the prior; the "
+                             "acceptance test asks at most {:.1f}",
+                             out.prior_chi2, lc.max_prior_chi2);
+    return out;
+  }
   out.status = LocalizationStatus::kLocalized;
-  out.T_rm = map::Invert({solved->T_ts, Symmetric(solved->covariance)});
-  out.T_s1_s2 = T_s1_r_ * solved->T_ts * T_rs_live_;
+  const map::UncertainTransform T_mr{solved->T_ts, Symmetric(solved->covariance)};
+  out.T_rm = map::Invert(T_mr);
+  // T_s1_s2 = T_s1_r T_mr T_r_s2 with exact extrinsics. A planar localization says nothing
+  // of height, roll and pitch: there its covariance is loose (1 m, 1 rad), not ICP's
+  // locked-dimension placeholder, which would claim them known to 1 mm.
+  map::UncertainTransform T_mr_reported = T_mr;
+  if (lc.icp.planar_motion)
+    for (int d : {2, 3, 4}) {
+      T_mr_reported.covariance.row(d).setZero();
+      T_mr_reported.covariance.col(d).setZero();
+      T_mr_reported.covariance(d, d) = 1.0;
+    }
+  out.T_s1_s2 = map::Compose(map::Compose({T_s1_r_, Matrix6d::Zero()}, T_mr_reported),
+                             {T_rs_live_, Matrix6d::Zero()});
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <string>
 #include <utility>
@@ -25,6 +26,9 @@ struct LocalizationConfig {
   estimation::IcpConfig icp;
   double map_voxel_size_m = 1.0;       // the submap's search grid; >= the pairing distance
   double min_matched_fraction = 0.3;   // the paper's acceptance test (lidar)
+  // Lidar: the same test on the points of upright structure alone (ground matches anywhere,
+  // so a scan of somewhere else passes the plain fraction on its ground points).
+  double min_structure_matched_fraction = 0.3;
   // Radar-to-lidar: lidar map points kept near the radar plane.
   double max_elevation_rad = 0.05;
   double max_normal_z = 0.5;
@@ -37,6 +41,19 @@ struct LocalizationConfig {
   estimation::AssociationGates initial_gates{3.0, 1.0};
   int initial_offsets = 3;             // starts at 0, +-1, ..., +-3 steps along the heading
   double initial_offset_step_m = 1.0;
+  // Acceptance beyond the matched fraction. Degenerate: the measurements alone (prior
+  // excluded) pin the weakest horizontal direction of the pose no better than this 1-sigma.
+  double max_weakest_sigma_m = std::numeric_limits<double>::infinity();
+  // Disagrees with the prior: the squared Mahalanobis distance of the result from the prior
+  // (over the free dimensions) beyond this.
+  double max_prior_chi2 = std::numeric_limits<double>::infinity();
+  // No vertex near: the prior puts the robot farther than this from the closest vertex.
+  double max_vertex_distance_m = std::numeric_limits<double>::infinity();
+  // Loss and recovery: after this long without a localization the repeat searches again
+  // (wide gates, starts along the heading over +-3 sigma of the prior, at most
+  // max_search_offsets steps each way).
+  double lost_after_s = std::numeric_limits<double>::infinity();
+  int max_search_offsets = 15;
 
   static LocalizationConfig LidarToLidar();
   static LocalizationConfig RadarToRadar();
@@ -47,12 +64,18 @@ struct LocalizationConfig {
                                         const std::string& map_sensor);
 };
 
+// An error naming the offending field.
+Status ValidateLocalizationConfig(const LocalizationConfig& config);
+
 enum class LocalizationStatus {
   kLocalized,
   kWaitingForMotion,  // before the first localization: the scan is not motion compensated
   kNoData,            // the live scan or the vertex's submap is empty
   kNotConverged,      // ICP found too few points to solve
   kTooFewMatches,     // fewer matched points than the acceptance test asks
+  kDegenerate,        // the points leave a direction of the pose unconstrained
+  kDisagreesWithPrior,  // the result lies outside the prior's covariance
+  kNoVertexNear,      // the prior puts the robot far from every map vertex it searched
 };
 const char* LocalizationStatusName(LocalizationStatus status);
 
@@ -65,9 +88,18 @@ struct Localization {
   // Gauss-Newton Hessian, prior included). Otherwise the prior it started from.
   map::UncertainTransform T_rm;
   // Localized: the live sensor s2 in the map sensor's frame s1 at the vertex (the Boreas
-  // localization convention, T_s1_s2).
-  geometry::SE3 T_s1_s2;
+  // localization convention, T_s1_s2), with the covariance carried over from T_rm.
+  map::UncertainTransform T_s1_s2;
   double matched_fraction = 0.0;
+  // Lidar: the matched fraction among the points on upright structure (normal within 30 deg
+  // of horizontal), the ones that fix the horizontal pose; ground matches anywhere. NaN
+  // for radar, whose points are all in the plane.
+  double structure_matched_fraction = std::numeric_limits<double>::quiet_NaN();
+  // What the acceptance tests measured (NaN where not reached): the weakest horizontal
+  // direction's 1-sigma from the measurements alone, and the squared Mahalanobis distance of
+  // the result from the prior.
+  double weakest_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  double prior_chi2 = std::numeric_limits<double>::quiet_NaN();
 
   bool localized() const { return status == LocalizationStatus::kLocalized; }
 };
@@ -80,10 +112,12 @@ class Localizer {
                                   const map::MapSensor& live);
 
   // Localizes `scan_r` (the live scan motion-compensated into the robot frame) against
-  // vertex m's submap from the prior T_rm_check. `search`: no localization has been accepted
-  // yet, so the prior is loose: wide gates, and starts at offsets along the heading.
+  // vertex m's submap from the prior T_rm_check. `search`: the prior is loose (no
+  // localization accepted yet, or lost): wide gates, and `search_offsets` starts each way
+  // along the heading (initial_offset_step_m apart).
   Localization Localize(const cloud::PointCloud& scan_r, map::VertexId m,
-                        const map::UncertainTransform& T_rm_check, bool search);
+                        const map::UncertainTransform& T_rm_check, bool search,
+                        int search_offsets);
 
   const LocalizationConfig& config() const { return config_; }
 

@@ -57,7 +57,7 @@ TEST_CASE("the localizer registers a live scan to the vertex from a prior 0.3 m 
       SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
   const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
   const SE3 off = SE3::Exp((geometry::Vector6d() << 0.2, -0.2, 0.05, 0, 0, 0.01).finished()) * truth;
-  const Localization l = localizer->Localize(scan, 0, Prior(off, 0.5, 0.05), false);
+  const Localization l = localizer->Localize(scan, 0, Prior(off, 0.5, 0.05), false, 0);
   REQUIRE_MESSAGE(l.localized(), l.reason);
   CHECK(internal::TranslationError(l.T_rm.T, truth) < 0.01);
   CHECK(l.matched_fraction > 0.5);
@@ -78,15 +78,15 @@ TEST_CASE("the localizer says why it did not localize") {
   const SE3 T_r_yard =
       SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
   const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
-  const Localization few = localizer->Localize(elsewhere, 0, Prior(truth, 0.5, 0.05), false);
+  const Localization few = localizer->Localize(elsewhere, 0, Prior(truth, 0.5, 0.05), false, 0);
   CHECK(few.status == LocalizationStatus::kTooFewMatches);
   CHECK(few.reason.find("matched") != std::string::npos);
-  const Localization empty = localizer->Localize(cloud::PointCloud{}, 0, Prior(truth, 0.5, 0.05), false);
+  const Localization empty = localizer->Localize(cloud::PointCloud{}, 0, Prior(truth, 0.5, 0.05), false, 0);
   CHECK(empty.status == LocalizationStatus::kNoData);
   CHECK(std::string(LocalizationStatusName(empty.status)) == "no data");
   // Nothing within the gates: a prior 30 m away finds too few points to solve.
   const SE3 far(geometry::SO3(), Eigen::Vector3d(0.0, 0.0, 30.0));
-  const Localization lost = localizer->Localize(scan, 0, Prior(far * truth, 0.5, 0.05), false);
+  const Localization lost = localizer->Localize(scan, 0, Prior(far * truth, 0.5, 0.05), false, 0);
   CHECK_FALSE(lost.localized());
   CHECK_FALSE(lost.reason.empty());
 }

@@ -1,6 +1,10 @@
 #include "core/pipeline/repeat.h"
 
+#include <fmt/core.h>
+
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -30,6 +34,11 @@ Result<Repeat> Repeat::Create(const OdometryConfig& odometry, const Localization
   return Repeat(std::move(*odom), std::move(owned), std::move(*localizer));
 }
 
+bool Repeat::searching(int64_t stamp_us) const {
+  return !localized_once_ ||
+         1e-6 * static_cast<double>(stamp_us - last_localized_us_) > localizer_.config().lost_after_s;
+}
+
 Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
   auto out = odometry_.Push(std::move(features));
   if (!out.ok()) return Error{"repeat: " + out.error().message};
@@ -54,12 +63,31 @@ Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
       *map_, m_prime_, map::Compose(since_rprime_.T_ra(), T_rprime_mprime_),
       localizer_.config().prior);
   if (!prior.ok()) return Error{"repeat: localization prior: " + prior.error().message};
-  frame.localization = localizer_.Localize(out->scan_r, prior->m, prior->T_rm_check,
-                                           /*search=*/!localized_once_);
+  const LocalizationConfig& lc = localizer_.config();
+  const bool search = searching(f.stamp_us);
+  if (prior->distance_m > lc.max_vertex_distance_m) {
+    frame.localization.status = LocalizationStatus::kNoVertexNear;
+    frame.localization.vertex = prior->m;
+    frame.localization.T_rm = prior->T_rm_check;
+    frame.localization.reason = fmt::format(
+        "the prior puts the robot {:.1f} m from the closest vertex ({}); the limit is {:.1f} m",
+        prior->distance_m, prior->m, lc.max_vertex_distance_m);
+    localization_s_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return frame;
+  }
+  // Searching again after a loss: starts along the heading over +-3 sigma of the prior there.
+  int offsets = lc.initial_offsets;
+  if (search && localized_once_) {
+    const double sigma_along_m = std::sqrt(std::max(0.0, prior->T_rm_check.covariance(0, 0)));
+    offsets = std::clamp(static_cast<int>(std::ceil(3.0 * sigma_along_m / lc.initial_offset_step_m)),
+                         lc.initial_offsets, std::max(lc.initial_offsets, lc.max_search_offsets));
+  }
+  frame.localization = localizer_.Localize(out->scan_r, prior->m, prior->T_rm_check, search, offsets);
   localization_s_ +=
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   if (!frame.localization.localized()) return frame;
   localized_once_ = true;
+  last_localized_us_ = f.stamp_us;
   m_prime_ = prior->m;
   T_rprime_mprime_ = frame.localization.T_rm;
   since_rprime_.Reset(f);

@@ -42,6 +42,9 @@ class Repeat {
   const map::PoseGraph& map() const { return *map_; }
   const Odometry& odometry() const { return odometry_; }
   size_t num_localized() const { return num_localized_; }
+  // True while the repeat searches for the map: before the first localization, and after
+  // LocalizationConfig::lost_after_s without one.
+  bool searching(int64_t stamp_us) const;
   double localization_seconds() const { return localization_s_; }
 
  private:
@@ -51,6 +54,7 @@ class Repeat {
   std::unique_ptr<map::PoseGraph> map_;  // at a fixed address: the localizer points into it
   Localizer localizer_;
   bool localized_once_ = false;
+  int64_t last_localized_us_ = 0;
   map::VertexId m_prime_ = 0;              // map vertex of the last localized scan r'
   map::UncertainTransform T_rprime_mprime_;
   OdometrySince since_rprime_;             // T_r,r': the live scan relative to r'

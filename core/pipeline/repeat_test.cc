@@ -55,6 +55,8 @@ TEST_CASE("repeat localizes every lidar scan after the first against the taught 
     }
     CAPTURE(i);
     REQUIRE_MESSAGE(l.localized(), l.reason);
+    MESSAGE("matched ", l.matched_fraction, " structure ", l.structure_matched_fraction,
+            " weakest ", l.weakest_sigma_m, " chi2 ", l.prior_chi2);
     CHECK(l.reason.empty());
     CHECK(l.vertex_stamp_us == repeat->map().vertex(l.vertex).timestamp_us);
     const SE3 truth = TrueT_rm(t, live.scans[i].T_r_yard, l.vertex);
@@ -64,7 +66,8 @@ TEST_CASE("repeat localizes every lidar scan after the first against the taught 
     CHECK(l.T_rm.covariance.diagonal().minCoeff() > 0.0);
     // The Boreas convention: T_s1_s2 = T_s1_r T_rm^-1 T_r_s2 (same sensor both ends here).
     const SE3 expected = live.T_robot_sensor.Inverse() * l.T_rm.T.Inverse() * live.T_robot_sensor;
-    CHECK(internal::TranslationError(l.T_s1_s2, expected) < 1e-9);
+    CHECK(internal::TranslationError(l.T_s1_s2.T, expected) < 1e-9);
+    CHECK(l.T_s1_s2.covariance.allFinite());
   }
   CHECK(repeat->num_localized() == live.scans.size() - 1);
 }
@@ -128,6 +131,52 @@ TEST_CASE("repeat refuses maps it cannot use and scans out of order") {
   auto next = repeat->Push(t.drive.scans[2].features);
   REQUIRE(next.ok());
   CHECK(next->localization.localized());
+}
+
+TEST_CASE("after the sensor falls silent the repeat is lost, then searches and localizes again") {
+  const Taught t = TeachLidarMap();
+  const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
+  LocalizationConfig config = LocalizationConfig::LidarToLidar();
+  config.lost_after_s = 0.25;
+  auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
+  REQUIRE(repeat.ok());
+  for (size_t i = 0; i < live.scans.size(); ++i) {
+    CAPTURE(i);
+    cloud::PointCloud scan = live.scans[i].features;
+    const bool silent = i >= 5 && i < 10;  // the sensor delivers nothing for 0.5 s
+    if (silent) scan.points.clear();
+    auto f = repeat->Push(std::move(scan));
+    REQUIRE_MESSAGE(f.ok(), f.error().message);
+    const Localization& l = f->localization;
+    if (i == 0) continue;
+    if (silent) {
+      CHECK(l.status == LocalizationStatus::kNoData);
+      CHECK(repeat->searching(live.scans[i].features.stamp_us) == (i >= 7));
+      continue;
+    }
+    REQUIRE_MESSAGE(l.localized(), l.reason);
+    CHECK(internal::TranslationError(l.T_rm.T, TrueT_rm(t, live.scans[i].T_r_yard, l.vertex)) <
+          0.03);
+  }
+}
+
+TEST_CASE("a repeat somewhere the map never was localizes nothing and says why") {
+  const Taught t = TeachLidarMap();
+  const auto elsewhere = LidarYardDrive(15, -20.0, 0.0, 0.0, 6.0, 0.0, 1'700'000'000'000'000,
+                                        internal::Place::kHall);
+  auto repeat = Repeat::Create(OdometryConfig::Lidar(), LocalizationConfig::LidarToLidar(), t.map,
+                               {"lidar", elsewhere.T_robot_sensor});
+  REQUIRE(repeat.ok());
+  for (const auto& s : elsewhere.scans) {
+    auto f = repeat->Push(s.features);
+    REQUIRE_MESSAGE(f.ok(), f.error().message);
+    const Localization& l = f->localization;
+    MESSAGE(LocalizationStatusName(l.status), " matched ", l.matched_fraction, " structure ",
+            l.structure_matched_fraction, " weakest ", l.weakest_sigma_m, " chi2 ", l.prior_chi2);
+    CHECK_FALSE(l.localized());
+    CHECK_FALSE(l.reason.empty());
+  }
+  CHECK(repeat->num_localized() == 0);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "core/pipeline/teach.h"
 
+#include <fmt/core.h>
+
 #include <string>
 #include <utility>
 
@@ -32,6 +34,8 @@ Result<Teach> Teach::Create(const OdometryConfig& odometry, const TeachConfig& c
   if (config.submap.num_scans < 1) return Error{"teach: submap.num_scans must be >= 1"};
   if (!(config.vertex.max_translation_m > 0.0) || !(config.vertex.max_rotation_deg > 0.0))
     return Error{"teach: vertex.max_translation_m and vertex.max_rotation_deg must be positive"};
+  if (!(config.max_unregistered_fraction >= 0.0 && config.max_unregistered_fraction <= 1.0))
+    return Error{"teach: max_unregistered_fraction must lie in [0, 1]"};
   if (sensor.name != "lidar" && sensor.name != "radar")
     return Error{"teach: the map's sensor must be lidar or radar, not '" + sensor.name + "'"};
   auto odom = Odometry::Create(odometry, sensor.T_robot_sensor);
@@ -102,8 +106,24 @@ map::PoseGraph Teach::Snapshot() const {
   return graph;
 }
 
+Status Teach::CheckRegistered() const {
+  const size_t after_first = odometry_.num_scans() > 0 ? odometry_.num_scans() - 1 : 0;
+  if (after_first == 0) return Ok{};
+  const double unregistered =
+      static_cast<double>(odometry_.num_failed()) / static_cast<double>(after_first);
+  if (unregistered > config_.max_unregistered_fraction)
+    return Error{fmt::format("teach: odometry registered only {} of {} scans after the first "
+                             "({:.0f} % on the motion prior alone, the limit is {:.0f} %): the "
+                             "map would not follow the drive",
+                             after_first - odometry_.num_failed(), after_first,
+                             100 * unregistered, 100 * config_.max_unregistered_fraction)};
+  return Ok{};
+}
+
 Status Teach::Save(const std::filesystem::path& dir) const {
   if (graph_.num_vertices() == 0) return Error{"teach: no scan yet, no map to save to " + dir.string()};
+  if (Status registered = CheckRegistered(); !registered.ok())
+    return Error{registered.error().message + "; nothing written to " + dir.string()};
   return map::SaveMap(Snapshot(), dir);
 }
 

@@ -26,6 +26,9 @@ namespace whiteout::pipeline {
 struct TeachConfig {
   map::VertexPolicyConfig vertex;
   map::SubmapConfig submap;
+  // Save refuses a map when more than this share of the scans after the first were carried
+  // on the motion prior alone (not registered): its vertices would not follow the drive.
+  double max_unregistered_fraction = 0.1;
 
   static TeachConfig Lidar();  // submaps at the lidar preprocessing's 0.3 m voxel
   static TeachConfig Radar();  // submaps at the radar odometry map's 1 m density
@@ -50,8 +53,11 @@ class Teach {
   // The map so far: vertex 0's submap, still collecting its first scans, is built from what
   // has arrived. Empty until the first scan.
   map::PoseGraph Snapshot() const;
-  // Snapshot() saved through map::SaveMap (staged: whole or not at all).
+  // Snapshot() saved through map::SaveMap (staged: whole or not at all); an error, and
+  // nothing written, when too many scans were not registered (max_unregistered_fraction).
   Status Save(const std::filesystem::path& dir) const;
+  // Ok, or why the map so far does not follow the drive.
+  Status CheckRegistered() const;
 
   const Odometry& odometry() const { return odometry_; }
   const map::PoseGraph& graph() const { return graph_; }  // vertex 0's submap may be pending

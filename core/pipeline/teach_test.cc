@@ -96,5 +96,22 @@ TEST_CASE("teach refuses bad settings and passes odometry errors on unchanged") 
   CHECK(teach->graph().num_vertices() == 1);
 }
 
+TEST_CASE("teach will not save a map most of whose scans were not registered") {
+  const auto d = LidarYardDrive(8, -12.0, -3.0, 0.1, 6.0, 0.1);
+  auto teach = Teach::Create(OdometryConfig::Lidar(), TeachConfig::Lidar(), {"lidar", d.T_robot_sensor});
+  REQUIRE(teach.ok());
+  REQUIRE(teach->Push(d.scans[0].features).ok());
+  for (size_t i = 1; i < d.scans.size(); ++i) {
+    cloud::PointCloud scan = d.scans[i].features;
+    if (i % 2 == 0) scan.points.clear();  // nothing to register: carried on the prior
+    REQUIRE(teach->Push(std::move(scan)).ok());
+  }
+  const auto dir = testing::FreshTestDir("teach_unregistered") / "map";
+  const Status saved = teach->Save(dir);
+  REQUIRE_FALSE(saved.ok());
+  CHECK(saved.error().message.find("registered only 4 of 7 scans") != std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir));
+}
+
 }  // namespace
 }  // namespace whiteout::pipeline

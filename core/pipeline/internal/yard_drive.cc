@@ -11,9 +11,26 @@ using geometry::SE3;
 
 enum class Kind { kLidar, kRadar };
 
+estimation::internal::SyntheticScene Hall() {
+  using estimation::internal::Rect;
+  estimation::internal::SyntheticScene s;
+  s.rects.push_back({2, 0.0, Eigen::Vector2d(-40, -12), Eigen::Vector2d(40, 12)});  // floor
+  s.rects.push_back({0, -40.0, Eigen::Vector2d(-12, 0), Eigen::Vector2d(12, 8)});
+  s.rects.push_back({0, 40.0, Eigen::Vector2d(-12, 0), Eigen::Vector2d(12, 8)});
+  s.rects.push_back({1, -12.0, Eigen::Vector2d(-40, 0), Eigen::Vector2d(40, 8)});
+  s.rects.push_back({1, 12.0, Eigen::Vector2d(-40, 0), Eigen::Vector2d(40, 8)});
+  // Columns (one face each way is enough for the lidar to see them).
+  for (double x = -30.0; x <= 30.0; x += 15.0) {
+    s.rects.push_back({0, x, Eigen::Vector2d(5.0, 0.0), Eigen::Vector2d(6.0, 8.0)});
+    s.rects.push_back({1, 5.0, Eigen::Vector2d(x, 0.0), Eigen::Vector2d(x + 1.0, 8.0)});
+  }
+  return s;
+}
+
 YardDrive Drive(Kind kind, int num_scans, double x0, double y0, double yaw0, double speed_mps,
-                double yaw_rate_rps, int64_t t0_us) {
-  const estimation::internal::SyntheticScene yard = estimation::internal::SyntheticScene::Yard();
+                double yaw_rate_rps, int64_t t0_us, Place place) {
+  const estimation::internal::SyntheticScene yard =
+      place == Place::kYard ? estimation::internal::SyntheticScene::Yard() : Hall();
   YardDrive drive;
   drive.T_robot_sensor = kind == Kind::kLidar
                              ? SE3(geometry::SO3(), Eigen::Vector3d(0.2, 0.0, 1.8))
@@ -55,13 +72,13 @@ YardDrive Drive(Kind kind, int num_scans, double x0, double y0, double yaw0, dou
 }  // namespace
 
 YardDrive LidarYardDrive(int n, double x0, double y0, double yaw0, double v, double wz,
-                         int64_t t0_us) {
-  return Drive(Kind::kLidar, n, x0, y0, yaw0, v, wz, t0_us);
+                         int64_t t0_us, Place place) {
+  return Drive(Kind::kLidar, n, x0, y0, yaw0, v, wz, t0_us, place);
 }
 
 YardDrive RadarYardDrive(int n, double x0, double y0, double yaw0, double v, double wz,
-                         int64_t t0_us) {
-  return Drive(Kind::kRadar, n, x0, y0, yaw0, v, wz, t0_us);
+                         int64_t t0_us, Place place) {
+  return Drive(Kind::kRadar, n, x0, y0, yaw0, v, wz, t0_us, place);
 }
 
 double TranslationError(const SE3& a, const SE3& b) {

@@ -21,13 +21,20 @@ struct YardDrive {
   std::vector<YardScan> scans;
 };
 
-// Starts at (x0, y0) heading yaw0 in the yard, drives at speed_mps turning at yaw_rate_rps;
+enum class Place {
+  kYard,   // SyntheticScene::Yard(): 50 x 36 m, nine pillars
+  kHall,   // somewhere else: a long 80 x 24 m hall with other pillars
+};
+
+// Starts at (x0, y0) heading yaw0 in the yard (or the hall), drives at speed_mps turning at yaw_rate_rps;
 // a 10 Hz lidar (16 beams) or a 4 Hz radar (planar, Doppler-distorted). Stamps start at
 // t0_us.
 YardDrive LidarYardDrive(int num_scans, double x0, double y0, double yaw0, double speed_mps,
-                         double yaw_rate_rps, int64_t t0_us = 1'600'000'000'000'000);
+                         double yaw_rate_rps, int64_t t0_us = 1'600'000'000'000'000,
+                         Place place = Place::kYard);
 YardDrive RadarYardDrive(int num_scans, double x0, double y0, double yaw0, double speed_mps,
-                         double yaw_rate_rps, int64_t t0_us = 1'600'000'000'000'000);
+                         double yaw_rate_rps, int64_t t0_us = 1'600'000'000'000'000,
+                         Place place = Place::kYard);
 
 // Translation / rotation (rad) distance between two poses.
 double TranslationError(const geometry::SE3& a, const geometry::SE3& b);
