@@ -83,6 +83,10 @@ Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
     scan.valid[a] = row[10];
     std::memcpy(scan.power.data() + size_t(a) * scan.num_bins, row + kRadarMetaBytes,
                 size_t(scan.num_bins));
+    if (scan.encoder[a] >= kRadarEncoderTicks) {
+      return Error{name + ": row " + std::to_string(a) + ": encoder value " +
+                   std::to_string(scan.encoder[a]) + " outside 0..5599"};
+    }
     scan.azimuths_rad[a] = scan.encoder[a] / kRadarEncoderTicks * kTwoPi;
     if (a > 0 && scan.azimuth_times_us[a] < scan.azimuth_times_us[a - 1]) {
       return Error{name + ": azimuth timestamps not increasing: row " + std::to_string(a) +

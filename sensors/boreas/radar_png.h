@@ -15,8 +15,9 @@ inline constexpr int kRadarMetaBytes = 11;
 
 // Reads one sweep; the stamp comes from the file name. The range resolution is chosen
 // by date (BoreasRadarResolution) unless `resolution_m` is given. A 16-bit or colour
-// image, width < 12, zero rows, decreasing azimuth times, or a bad file name is an error
-// naming the file and the problem.
+// image, width < 12, zero rows, decreasing azimuth times, an encoder value outside
+// 0..5599, or a bad file name is an error naming the file and the problem. (Whether the
+// rows make one whole sweep of the sensor is checked against its model: CheckRadarScan.)
 Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
                                std::optional<double> resolution_m = std::nullopt);
 

@@ -155,7 +155,8 @@ Status CheckRadarScan(const boreas::RadarScan& scan, const RadarModel& model,
                    std::to_string(scan.encoder[a]) + " outside 0.." +
                    std::to_string(model.encoder_ticks - 1)};
     }
-    if (a > 0 && scan.encoder[a] <= scan.encoder[a - 1] && ++wraps > 1) {
+    const bool back = a > 0 && scan.encoder[a] <= scan.encoder[a - 1];
+    if ((back && ++wraps > 1) || (wraps == 1 && scan.encoder[a] >= scan.encoder[0])) {
       return Error{where + "row " + std::to_string(a) + ": encoder values do not turn once round " +
                    "in order (" + std::to_string(scan.encoder[a - 1]) + " then " +
                    std::to_string(scan.encoder[a]) + ")"};

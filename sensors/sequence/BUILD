@@ -24,6 +24,8 @@ cc_library(
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
         "//sensors/boreas/internal:file_io",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
         "//sensors/sequence/internal:match_poses",
     ],
 )
@@ -39,6 +41,7 @@ cc_test(
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
+        "//sensors/model:sensors_yaml",
         "//tests/support:shared_data",
         "//third_party:doctest_main",
     ],
@@ -56,7 +59,9 @@ cc_library(
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
+        "//sensors/model:sensors_yaml",
         "//sensors/sequence/internal:match_poses",
+        "//core/base:atomic_file",
     ],
 )
 

@@ -8,6 +8,7 @@
 #include "sensors/boreas/lidar_bin.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/boreas/radar_png.h"
+#include "sensors/model/sensors_yaml.h"
 #include "sensors/sequence/internal/match_poses.h"
 
 namespace whiteout::sensors {
@@ -57,7 +58,6 @@ Result<std::unique_ptr<BoreasFolder>> BoreasFolder::Open(const fs::path& dir,
   seq->dir_ = dir;
   const fs::path normal = dir.lexically_normal();
   seq->name_ = (normal.has_filename() ? normal : normal.parent_path()).filename().string();
-  seq->radar_resolution_m_ = radar_resolution_m;
 
   auto calib = boreas::ReadCalibration(dir);
   if (!calib.ok()) return calib.error();
@@ -69,6 +69,20 @@ Result<std::unique_ptr<BoreasFolder>> BoreasFolder::Open(const fs::path& dir,
   auto radar_times = ListStamps(dir / "radar", ".png");
   if (!radar_times.ok()) return radar_times.error();
   seq->radar_times_ = std::move(radar_times).value();
+
+  auto models = ReadSensorsYamlIfPresent(dir);
+  if (!models.ok()) return models.error();
+  const int64_t first_stamp = !seq->radar_times_.empty()   ? seq->radar_times_.front()
+                              : !seq->lidar_times_.empty() ? seq->lidar_times_.front()
+                                                           : 0;
+  seq->radar_model_ = models->radar ? *models->radar : BoreasRadarModelByDate(first_stamp);
+  seq->lidar_model_ = models->lidar ? *models->lidar : AlphaPrimeLidarModel();
+  if (radar_resolution_m) {
+    seq->radar_model_.resolution_m = *radar_resolution_m;
+    seq->radar_model_.source += "; resolution " + std::to_string(*radar_resolution_m) +
+                                " m given explicitly";
+    if (Status v = ValidateRadarModel(seq->radar_model_, dir.string()); !v.ok()) return v.error();
+  }
 
   struct Source {
     const char* file;
@@ -113,7 +127,13 @@ Result<boreas::LidarScan> BoreasFolder::Lidar(size_t index) const {
     return Error{dir_.string() + ": lidar frame " + std::to_string(index) + " out of range (" +
                  std::to_string(lidar_times_.size()) + " frames)"};
   }
-  return boreas::ReadLidarBin(LidarPath(index));
+  const fs::path path = LidarPath(index);
+  auto scan = boreas::ReadLidarBin(path);
+  if (!scan.ok()) return scan;
+  if (lidar_model_.point_time == LidarPointTime::kFromAzimuth)
+    AssignPointTimesFromAzimuth(lidar_model_, &*scan);
+  if (Status s = CheckLidarScan(*scan, lidar_model_, path.string()); !s.ok()) return s.error();
+  return scan;
 }
 
 Result<boreas::RadarScan> BoreasFolder::Radar(size_t index) const {
@@ -121,7 +141,12 @@ Result<boreas::RadarScan> BoreasFolder::Radar(size_t index) const {
     return Error{dir_.string() + ": radar frame " + std::to_string(index) + " out of range (" +
                  std::to_string(radar_times_.size()) + " frames)"};
   }
-  return boreas::ReadRadarPng(RadarPath(index), radar_resolution_m_);
+  const fs::path path = RadarPath(index);
+  auto scan = boreas::ReadRadarPng(path, radar_model_.resolution_m);
+  if (!scan.ok()) return scan;
+  scan->range_offset_m = radar_model_.range_offset_m;
+  if (Status s = CheckRadarScan(*scan, radar_model_, path.string()); !s.ok()) return s.error();
+  return scan;
 }
 
 }  // namespace whiteout::sensors

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/base/result.h"
+#include "sensors/model/sensor_model.h"
 #include "sensors/sequence/sequence.h"
 
 namespace whiteout::sensors {
@@ -19,10 +20,12 @@ namespace whiteout::sensors {
 class BoreasFolder final : public Sequence {
  public:
   // Lists the scans, reads the calibration (calib/T_applanix_lidar.txt is required) and
-  // every pose file present, and matches each frame to its pose row. Radar scans use the
-  // date-based Boreas resolution unless `radar_resolution_m` is given. An error names the
-  // file and the problem (missing calib, bad scan file name, duplicate stamp, bad CSV,
-  // a frame with no pose row).
+  // every pose file present, and matches each frame to its pose row. The sensor models
+  // come from `sensors.yaml` in the folder when present; else the Boreas defaults (the
+  // Alpha-Prime; the Navtech by date), which RadarModel().source then says. An explicit
+  // `radar_resolution_m` overrides the radar's bin size. Every scan read is checked
+  // against its model. An error names the file and the problem (missing calib, bad scan
+  // file name, duplicate stamp, bad CSV, a frame with no pose row, a bad sensors.yaml).
   static Result<std::unique_ptr<BoreasFolder>> Open(
       const std::filesystem::path& dir, std::optional<double> radar_resolution_m = std::nullopt);
 
@@ -36,6 +39,8 @@ class BoreasFolder final : public Sequence {
   std::span<const boreas::PoseRecord> GroundTruth(Sensor sensor) const override;
 
   const std::filesystem::path& Path() const { return dir_; }
+  const sensors::RadarModel& RadarModel() const { return radar_model_; }
+  const sensors::LidarModel& LidarModel() const { return lidar_model_; }
   std::filesystem::path LidarPath(size_t index) const;
   std::filesystem::path RadarPath(size_t index) const;
   // applanix/camera_poses.csv in full (the devkit crops odometry to its time span);
@@ -47,7 +52,8 @@ class BoreasFolder final : public Sequence {
 
   std::filesystem::path dir_;
   std::string name_;
-  std::optional<double> radar_resolution_m_;
+  sensors::RadarModel radar_model_;
+  sensors::LidarModel lidar_model_;
   boreas::Calibration calib_;
   std::vector<int64_t> lidar_times_, radar_times_;
   std::vector<boreas::PoseRecord> lidar_gt_, radar_gt_, camera_poses_;

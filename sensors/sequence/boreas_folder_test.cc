@@ -4,12 +4,14 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <cmath>
 #include <fstream>
 
 #include "sensors/boreas/calib_file.h"
 #include "sensors/boreas/lidar_bin.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/boreas/radar_png.h"
+#include "sensors/model/sensors_yaml.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/test_dir.h"
 
@@ -82,6 +84,11 @@ Folder MakeFolder(const char* name) {
     }
     REQUIRE(boreas::WriteRadarPng(scan, f.dir / "radar").ok());
   }
+  // The tiny scans declare their own model; the Boreas sensors' would reject them.
+  std::ofstream(f.dir / kSensorsYaml)
+      << "radar:\n  name: test radar\n  resolution_m: 0.0596\n  range_offset_m: -0.31\n"
+         "  azimuths: 4\n  range_bins: 4\nlidar:\n  name: test lidar\n  rings: 8\n"
+         "  min_sweep_fraction: 0\n";
   std::vector<boreas::PoseRecord> lidar_poses, radar_poses;
   for (int64_t t = 1628184886400000; t < 1628184886900000; t += 100000) {  // extra rows
     lidar_poses.push_back(boreas::PoseRecordFromTransform(t, geometry::SE3(), {1, 0, 0}, {}));
@@ -142,6 +149,102 @@ TEST_CASE("a folder with scans: sorted frames, frames matched to pose rows, scan
   REQUIRE(overridden.ok());
   CHECK((*overridden)->Radar(0)->resolution_m == 0.1);
   CHECK_FALSE((*overridden)->Radar(2).ok());
+}
+
+// Real-sized sweeps of the Boreas sensors, with no sensors.yaml: the Boreas defaults.
+fs::path MakeBoreasSizedFolder(const char* name) {
+  const fs::path dir = TempDir(name) / "boreas-2021-08-05-13-34";
+  REQUIRE(boreas::WriteCalibration(boreas::Calibration{}, dir).ok());
+  boreas::LidarScan lidar;
+  lidar.stamp_us = 1628184886518266;
+  for (int i = 0; i < 20000; ++i) {
+    const double frac = i / 20000.0;
+    lidar.points.push_back({float(10 * std::cos(6.28 * frac)), float(-10 * std::sin(6.28 * frac)), 0.5f,
+                            0.3f, float(i % 128), float((frac - 0.5) * 0.1)});
+  }
+  REQUIRE(boreas::WriteLidarBin(lidar, dir / "lidar").ok());
+  boreas::RadarScan radar;
+  radar.stamp_us = 1628184886551599;
+  radar.num_bins = 3360;
+  for (int a = 0; a < 400; ++a) {
+    radar.azimuth_times_us.push_back(radar.stamp_us + (a - 199) * 625);
+    radar.encoder.push_back(uint16_t(14 * a));
+    radar.valid.push_back(255);
+  }
+  radar.power.assign(400 * 3360, 9);
+  REQUIRE(boreas::WriteRadarPng(radar, dir / "radar").ok());
+  return dir;
+}
+
+TEST_CASE("scans that disagree with the sensor's model are errors naming the file") {
+  const fs::path dir = MakeBoreasSizedFolder("folder_model_checks");
+  const fs::path lidar_file = dir / "lidar/1628184886518266.bin";
+  const fs::path radar_file = dir / "radar/1628184886551599.png";
+  {
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE(seq.ok());
+    CHECK(Contains((*seq)->RadarModel().source, "Boreas default by date"));
+    CHECK((*seq)->RadarModel().num_bins == 3360);
+    CHECK((*seq)->Lidar(0).ok());
+    const auto radar = (*seq)->Radar(0);
+    REQUIRE(radar.ok());
+    CHECK(radar->resolution_m == 0.0596);
+  }
+  SUBCASE("a lidar file truncated on a point boundary (1,000 points)") {
+    fs::resize_file(lidar_file, 1000 * boreas::kLidarRecordBytes);
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE(seq.ok());
+    const auto scan = (*seq)->Lidar(0);
+    REQUIRE_FALSE(scan.ok());
+    CHECK(Contains(scan.error().message, lidar_file.string()));
+    CHECK(Contains(scan.error().message, "cut short"));
+  }
+  SUBCASE("radar rows missing") {
+    auto scan = boreas::ReadRadarPng(radar_file);
+    REQUIRE(scan.ok());
+    const int keep = 380;
+    scan->azimuth_times_us.resize(keep);
+    scan->encoder.resize(keep);
+    scan->valid.resize(keep);
+    scan->power.resize(size_t(keep) * 3360);
+    REQUIRE(boreas::WriteRadarPng(*scan, dir / "radar").ok());
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE(seq.ok());
+    const auto bad = (*seq)->Radar(0);
+    REQUIRE_FALSE(bad.ok());
+    CHECK(Contains(bad.error().message, radar_file.string()));
+    CHECK(Contains(bad.error().message, "380 azimuth rows"));
+  }
+  SUBCASE("radar encoder values outside 0..5599 or out of order") {
+    auto scan = boreas::ReadRadarPng(radar_file);
+    REQUIRE(scan.ok());
+    scan->encoder[200] = 9000;
+    REQUIRE(boreas::WriteRadarPng(*scan, dir / "radar").ok());
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE(seq.ok());
+    auto bad = (*seq)->Radar(0);
+    REQUIRE_FALSE(bad.ok());
+    CHECK(Contains(bad.error().message, "row 200: encoder value 9000 outside 0..5599"));
+    scan->encoder[200] = 14;
+    REQUIRE(boreas::WriteRadarPng(*scan, dir / "radar").ok());
+    bad = (*seq)->Radar(0);
+    REQUIRE_FALSE(bad.ok());
+    CHECK(Contains(bad.error().message, "do not turn once round"));
+  }
+  SUBCASE("a sensors.yaml declaring another sensor") {
+    std::ofstream(dir / kSensorsYaml) << "radar:\n  resolution_m: 0.173611\n  azimuths: 400\n  range_bins: 576\n";
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE(seq.ok());
+    const auto bad = (*seq)->Radar(0);
+    REQUIRE_FALSE(bad.ok());
+    CHECK(Contains(bad.error().message, "3360 range bins"));
+  }
+  SUBCASE("a bad sensors.yaml") {
+    std::ofstream(dir / kSensorsYaml) << "radar:\n  resolution: 0.05\n";
+    const auto seq = BoreasFolder::Open(dir);
+    REQUIRE_FALSE(seq.ok());
+    CHECK(Contains(seq.error().message, "sensors.yaml"));
+  }
 }
 
 TEST_CASE("folder errors name the file and the problem") {

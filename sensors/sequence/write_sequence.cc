@@ -1,11 +1,16 @@
 #include "sensors/sequence/write_sequence.h"
 
+#include <algorithm>
+#include <vector>
+
 #include <unistd.h>
 
 #include <string>
 #include <system_error>
 
 #include "sensors/boreas/calib_file.h"
+#include "core/base/atomic_file.h"
+#include "sensors/model/sensors_yaml.h"
 #include "sensors/boreas/lidar_bin.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/boreas/radar_png.h"
@@ -16,6 +21,15 @@ namespace whiteout::sensors {
 namespace fs = std::filesystem;
 
 namespace {
+
+// Median gap between consecutive frames, or `fallback` with fewer than two frames.
+int64_t MedianPeriodUs(std::span<const int64_t> times, int64_t fallback) {
+  if (times.size() < 2) return fallback;
+  std::vector<int64_t> gaps;
+  for (size_t i = 1; i < times.size(); ++i) gaps.push_back(times[i] - times[i - 1]);
+  std::nth_element(gaps.begin(), gaps.begin() + gaps.size() / 2, gaps.end());
+  return gaps[gaps.size() / 2] > 0 ? gaps[gaps.size() / 2] : fallback;
+}
 
 Status WriteInto(const Sequence& seq, const fs::path& stage, const fs::path& out_dir,
                  const WriteProgress& progress) {
@@ -44,6 +58,7 @@ Status WriteInto(const Sequence& seq, const fs::path& stage, const fs::path& out
     if (!s.ok()) return s;
   }
 
+  SensorModels models;
   const size_t total = lidar_times.size() + radar_times.size();
   size_t done = 0;
   if (!lidar_times.empty()) fs::create_directories(stage / "lidar", ec);
@@ -57,6 +72,21 @@ Status WriteInto(const Sequence& seq, const fs::path& stage, const fs::path& out
                    std::to_string(scan->stamp_us) + " but FrameTimes says " +
                    std::to_string(lidar_times[i])};
     }
+    if (!models.lidar) {
+      LidarModel m;
+      m.name = "lidar of " + seq.Name();
+      m.source = "written by WriteSequence from the scans";
+      m.rotation_period_us = MedianPeriodUs(lidar_times, 100000);
+      m.min_sweep_fraction = 1.0;
+      models.lidar = m;
+    }
+    if (!scan->points.empty()) {  // the declared sweep extent is the shortest one written
+      float lo = scan->points[0].t, hi = lo;
+      for (const auto& p : scan->points) lo = std::min(lo, p.t), hi = std::max(hi, p.t);
+      const double frac = (double(hi) - lo) / (models.lidar->rotation_period_us * 1e-6);
+      models.lidar->min_sweep_fraction =
+          std::min({models.lidar->min_sweep_fraction, 0.5, 0.9 * frac});
+    }
     auto path = boreas::WriteLidarBin(*scan, stage / "lidar");
     if (!path.ok()) return path.error();
     if (progress) progress(++done, total);
@@ -69,9 +99,30 @@ Status WriteInto(const Sequence& seq, const fs::path& stage, const fs::path& out
                    std::to_string(scan->stamp_us) + " but FrameTimes says " +
                    std::to_string(radar_times[i])};
     }
+    if (!models.radar) {
+      RadarModel m;
+      m.name = "radar of " + seq.Name();
+      m.source = "written by WriteSequence from the scans";
+      m.resolution_m = scan->resolution_m;
+      m.range_offset_m = scan->range_offset_m;
+      m.num_azimuths = scan->num_azimuths();
+      m.num_bins = scan->num_bins;
+      m.sweep_period_us = MedianPeriodUs(radar_times, 250000);
+      models.radar = m;
+    } else if (scan->resolution_m != models.radar->resolution_m ||
+               scan->num_bins != models.radar->num_bins ||
+               scan->num_azimuths() != models.radar->num_azimuths) {
+      return Error{seq.Name() + ": radar frame " + std::to_string(i) +
+                   " has another geometry than frame 0; one folder holds one radar model"};
+    }
     auto path = boreas::WriteRadarPng(*scan, stage / "radar");
     if (!path.ok()) return path.error();
     if (progress) progress(++done, total);
+  }
+  // The sensor description, so that the folder is read with the models it was written with.
+  if (models.radar || models.lidar) {
+    auto written = WriteFileAtomically(stage / kSensorsYaml, SensorsYamlText(models));
+    if (!written.ok()) return written.error();
   }
   return Ok{};
 }

@@ -147,7 +147,10 @@ TEST_CASE("an in-memory sequence written then read back is equal") {
     CHECK(scan->encoder == seq.radar[i].encoder);
     CHECK(scan->valid == seq.radar[i].valid);
     CHECK(scan->power == seq.radar[i].power);
-    CHECK(scan->resolution_m == boreas::kRadarResolutionAfterUpgradeM);
+    // The folder declares the model it was written with (sensors.yaml), so the bin
+    // size survives the round trip instead of being re-derived from the date.
+    CHECK(scan->resolution_m == seq.radar[i].resolution_m);
+    CHECK(Contains((*back)->RadarModel().source, "sensors.yaml"));
   }
 
   // A second write to the same place is refused and changes nothing.
