@@ -11,7 +11,10 @@ cc_library(
         "pose.h",
         "radar_scan.h",
     ],
-    deps = ["//core/geometry"],
+    deps = [
+        "//core/geometry",
+        "@eigen",
+    ],
 )
 
 # lidar/<timestamp_us>.bin

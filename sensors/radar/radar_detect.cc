@@ -19,6 +19,8 @@ Status ValidateConfig(const RadarDetectConfig& c) {
   if (!std::isfinite(c.a) || !std::isfinite(c.b)) return bad("a and b must be finite");
   if (!(c.min_range_m >= 0.0) || !(c.max_range_m > c.min_range_m))
     return bad("need 0 <= min_range_m < max_range_m");
+  if (!(c.window_resolution_m >= 0.0) || !std::isfinite(c.window_resolution_m))
+    return bad("window_resolution_m must be >= 0 (0: bin counts as they are)");
   return Ok{};
 }
 
@@ -55,6 +57,11 @@ Result<cloud::PointCloud> RadarDetector::Detect(const boreas::RadarScan& scan) {
   const int m = scan.num_azimuths();
   const int n = scan.num_bins;
   const double res = scan.resolution_m, off = scan.range_offset_m;
+  // Window and guard in this scan's own bins (their length in metres is the config's).
+  const RadarDetectConfig config =
+      config_.window_resolution_m > 0.0 && res != config_.window_resolution_m
+          ? ScaledToResolution(config_, res, config_.window_resolution_m)
+          : config_;
   const int first_bin = std::max(0, static_cast<int>(std::ceil((config_.min_range_m - off) / res)));
   const int last_bin = std::min(n - 1, static_cast<int>(std::floor((config_.max_range_m - off) / res)));
 
@@ -66,7 +73,7 @@ Result<cloud::PointCloud> RadarDetector::Detect(const boreas::RadarScan& scan) {
     for (int i = r.begin(); i != r.end(); ++i) {
       peaks[i].clear();
       if (!scan.valid.empty() && i < int(scan.valid.size()) && scan.valid[i] != 255) continue;
-      DetectProfilePeaks(scan.Row(i), n, first_bin, last_bin, config_, prefix.data(), &peaks[i]);
+      DetectProfilePeaks(scan.Row(i), n, first_bin, last_bin, config, prefix.data(), &peaks[i]);
     }
   });
 

@@ -26,7 +26,8 @@ class RadarDetector {
 
   // Targets at x = r cos(azimuth), y = r sin(azimuth), z = 0 in the radar frame,
   // r = centroid_bin * resolution + range_offset; intensity = the run's peak power in
-  // [0, 1]; score 1; normal zero; dt_s = azimuth time - scan stamp.
+  // [0, 1]; score 1; normal zero; dt_s = azimuth time - scan stamp. Window and guard are
+  // rescaled from config().window_resolution_m to the scan's own resolution_m.
   Result<cloud::PointCloud> Detect(const boreas::RadarScan& scan);
 
   const RadarDetectConfig& config() const { return config_; }

@@ -14,6 +14,7 @@ RadarDetectConfig ScaledToResolution(const RadarDetectConfig& config, double res
   const int per_side = std::max(1, static_cast<int>(std::lround(config.TrainingBinsPerSide() * ratio)));
   out.window_bins = 2 * per_side + 1;
   out.guard_bins = std::max(0, static_cast<int>(std::lround(config.guard_bins * ratio)));
+  out.window_resolution_m = resolution_m;
   return out;
 }
 

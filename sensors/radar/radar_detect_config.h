@@ -19,6 +19,10 @@ enum class CfarStatistic {
 // training cells each side; guard_bins = 5 extra cells each side separate them from the
 // cell under test. So bin j is compared against bins [j-55, j-6] and [j+6, j+55]. This is
 // how BFAR and the paper's implementation read the pair (width, guard).
+// The range resolution (m per bin) the paper's window and guard were tuned for: the
+// Boreas Navtech CIR304-H before the 2021-09 upgrade.
+inline constexpr double kReferenceResolutionM = 0.0596;
+
 struct RadarDetectConfig {
   CfarStatistic statistic = CfarStatistic::kGreatestOf;
   int window_bins = 101;  // odd; total training span including the cell under test
@@ -27,16 +31,19 @@ struct RadarDetectConfig {
   double b = 0.09;        // additive bound, in normalized power
   double min_range_m = 2.0;
   double max_range_m = 80.0;
+  // The bin size window_bins and guard_bins are counted in. The detector rescales them to
+  // each scan's own resolution_m, so that they keep their length in metres on any sensor
+  // (on RADIATE's 0.173611 m bins the unscaled 101-bin window would span 17.5 m instead of
+  // the paper's 6 m). 0 applies the bin counts as they are.
+  double window_resolution_m = kReferenceResolutionM;
 
   int TrainingBinsPerSide() const { return window_bins > 1 ? (window_bins - 1) / 2 : 1; }
 };
 
-// The range resolution (m per bin) the paper's window and guard were tuned for: the
-// Boreas Navtech CIR304-H before the 2021-09 upgrade.
-inline constexpr double kReferenceResolutionM = 0.0596;
-
 // Keeps the window and guard the same length in metres on a sensor with another bin size
 // (e.g. RADIATE's 0.173611 m). Window stays odd and at least 3 bins, guard at least 0.
+// The result counts its bins at `resolution_m` (window_resolution_m = resolution_m), so the
+// detector does not scale it again.
 RadarDetectConfig ScaledToResolution(const RadarDetectConfig& config, double resolution_m,
                                      double reference_resolution_m = kReferenceResolutionM);
 

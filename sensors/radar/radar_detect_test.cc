@@ -110,5 +110,41 @@ TEST_CASE("bad scans and configs are errors, not crashes") {
   CHECK_FALSE(DetectRadarTargets(ok_scan, bad).ok());
 }
 
+TEST_CASE("the detector applies the window in metres to each scan's own bins") {
+  // RADIATE-sized bins: a target 3 m (17 bins) beyond a wide clutter plateau. The paper's
+  // 101-bin window taken as bins would reach 17.5 m on these bins, into the plateau, and
+  // raise the threshold over the target; in metres (35 bins) it does not.
+  std::mt19937 rng(5);
+  boreas::RadarScan scan = QuietScan(8, 576, rng);
+  scan.resolution_m = 0.173611;
+  scan.range_offset_m = 0.0;
+  for (int a = 0; a < 8; ++a) {
+    uint8_t* row = scan.power.data() + size_t(a) * 576;
+    for (int b = 150; b < 200; ++b) row[b] = 200;  // clutter plateau 26..35 m
+    row[240] = 150;                                  // target at 41.7 m
+  }
+  auto has_target = [](const cloud::PointCloud& c) {
+    for (const auto& p : c.points)
+      if (std::abs(p.position.norm() - 240 * 0.173611) < 0.5) return true;
+    return false;
+  };
+  const auto scaled = DetectRadarTargets(scan);  // defaults: lengths of the paper in metres
+  REQUIRE(scaled.ok());
+  const auto explicit_scaled = DetectRadarTargets(scan, ScaledToResolution(RadarDetectConfig{}, 0.173611));
+  REQUIRE(explicit_scaled.ok());
+  CHECK(scaled->size() == explicit_scaled->size());  // scaling once, never twice
+  CHECK(has_target(*scaled));
+  RadarDetectConfig as_bins;
+  as_bins.window_resolution_m = 0.0;
+  const auto unscaled = DetectRadarTargets(scan, as_bins);
+  REQUIRE(unscaled.ok());
+  CHECK_FALSE(has_target(*unscaled));
+  // On the Boreas bins the paper's values apply unchanged.
+  CHECK(ScaledToResolution(RadarDetectConfig{}, kReferenceResolutionM).window_bins == 101);
+  RadarDetectConfig bad;
+  bad.window_resolution_m = -1;
+  CHECK_FALSE(DetectRadarTargets(scan, bad).ok());
+}
+
 }  // namespace
 }  // namespace whiteout::radar

@@ -22,6 +22,43 @@ cc_library(
     ],
 )
 
+# A RADIATE folder (radar, lidar CSV, default-calib.yaml) as a sensors::Sequence.
+cc_library(
+    name = "radiate_folder",
+    srcs = [
+        "radiate_calib.cc",
+        "radiate_folder.cc",
+        "radiate_lidar_csv.cc",
+    ],
+    hdrs = [
+        "radiate_calib.h",
+        "radiate_folder.h",
+        "radiate_lidar_csv.h",
+    ],
+    deps = [
+        ":radiate",
+        "//core/base:result",
+        "//core/geometry",
+        "//sensors/boreas:types",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
+        "//sensors/sequence",
+        "@yaml_cpp",
+    ],
+)
+
+cc_test(
+    name = "radiate_folder_test",
+    size = "small",
+    srcs = ["radiate_folder_test.cc"],
+    deps = [
+        ":radiate_folder",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
+
 cc_test(
     name = "radiate_reader_test",
     srcs = ["radiate_reader_test.cc"],

@@ -78,3 +78,28 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# OpenSequence: detects a folder's dataset (Boreas, RADIATE) and opens it as a Sequence.
+cc_library(
+    name = "open_sequence",
+    srcs = ["open_sequence.cc"],
+    hdrs = ["open_sequence.h"],
+    deps = [
+        ":boreas_folder",
+        ":sequence",
+        "//core/base:result",
+        "//sensors/radiate:radiate_folder",
+    ],
+)
+
+cc_test(
+    name = "open_sequence_test",
+    size = "small",
+    srcs = ["open_sequence_test.cc"],
+    deps = [
+        ":open_sequence",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)

@@ -1,0 +1,29 @@
+// One entry point for every dataset folder whiteout reads: detects the layout and returns
+// the matching Sequence (commands call this rather than a dataset's own reader).
+#pragma once
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "core/base/result.h"
+#include "sensors/sequence/sequence.h"
+
+namespace whiteout::sensors {
+
+enum class DatasetLayout { kBoreas, kRadiate };
+
+struct OpenedSequence {
+  std::unique_ptr<Sequence> sequence;
+  DatasetLayout layout = DatasetLayout::kBoreas;
+  // The sensor models in use, one line each, with where they came from (a sensors.yaml,
+  // the dataset's documented default): worth printing before a run.
+  std::string radar_model, lidar_model;
+};
+
+// Boreas: calib/, applanix/, lidar/ or radar/ inside. RADIATE: Navtech_Polar.txt or
+// velo_lidar.txt inside. Anything else is an error naming the folder and the layouts
+// looked for.
+Result<OpenedSequence> OpenSequence(const std::filesystem::path& dir);
+
+}  // namespace whiteout::sensors
