@@ -37,3 +37,18 @@ cc_test(
         "@fmt",
     ],
 )
+
+# Real data: lidar and radar odometry straight from the RADIATE fog folder agree over their
+# common span (distance 3 %, heading 1 deg).
+cc_test(
+    name = "radiate_odometry_test",
+    size = "medium",
+    srcs = ["radiate_odometry_test.cc"],
+    deps = [
+        "//apps/runner:odometry_runner",
+        "//sensors/sequence:open_sequence",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)

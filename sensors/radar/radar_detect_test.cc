@@ -111,7 +111,7 @@ TEST_CASE("bad scans and configs are errors, not crashes") {
 }
 
 TEST_CASE("the detector applies the window in metres to each scan's own bins") {
-  // RADIATE-sized bins: a target 3 m (17 bins) beyond a wide clutter plateau. The paper's
+  // RADIATE-sized bins: a target 4.3 m (25 bins) beyond a wide clutter plateau. The paper's
   // 101-bin window taken as bins would reach 17.5 m on these bins, into the plateau, and
   // raise the threshold over the target; in metres (35 bins) it does not.
   std::mt19937 rng(5);
@@ -120,7 +120,7 @@ TEST_CASE("the detector applies the window in metres to each scan's own bins") {
   scan.range_offset_m = 0.0;
   for (int a = 0; a < 8; ++a) {
     uint8_t* row = scan.power.data() + size_t(a) * 576;
-    for (int b = 150; b < 200; ++b) row[b] = 200;  // clutter plateau 26..35 m
+    for (int b = 150; b < 216; ++b) row[b] = 200;  // clutter plateau 26..37.5 m
     row[240] = 150;                                  // target at 41.7 m
   }
   auto has_target = [](const cloud::PointCloud& c) {
