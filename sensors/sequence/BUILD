@@ -26,6 +26,7 @@ cc_library(
         "//sensors/boreas/internal:file_io",
         "//sensors/model:sensor_model",
         "//sensors/model:sensors_yaml",
+        "//sensors/sequence/internal:list_stamps",
         "//sensors/sequence/internal:match_poses",
     ],
 )
@@ -79,13 +80,46 @@ cc_test(
     ],
 )
 
-# OpenSequence: detects a folder's dataset (Boreas, RADIATE) and opens it as a Sequence.
+# An Oxford Radar RobotCar folder (radar PNG, planar velodyne .bin) as a Sequence.
+cc_library(
+    name = "oxford_folder",
+    srcs = ["oxford_folder.cc"],
+    hdrs = ["oxford_folder.h"],
+    deps = [
+        ":sequence",
+        "//core/base:result",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:radar_png",
+        "//sensors/boreas/internal:file_io",
+        "//sensors/formats:float_cloud_bin",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
+        "//sensors/sequence/internal:list_stamps",
+    ],
+)
+
+cc_test(
+    name = "oxford_folder_test",
+    size = "small",
+    srcs = ["oxford_folder_test.cc"],
+    deps = [
+        ":open_sequence",
+        ":oxford_folder",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:radar_png",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
+
+# OpenSequence: detects a folder's dataset (Boreas, RADIATE, Oxford) and opens it.
 cc_library(
     name = "open_sequence",
     srcs = ["open_sequence.cc"],
     hdrs = ["open_sequence.h"],
     deps = [
         ":boreas_folder",
+        ":oxford_folder",
         ":sequence",
         "//core/base:result",
         "//sensors/radiate:radiate_folder",

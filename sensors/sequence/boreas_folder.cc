@@ -9,6 +9,7 @@
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/boreas/radar_png.h"
 #include "sensors/model/sensors_yaml.h"
+#include "sensors/sequence/internal/list_stamps.h"
 #include "sensors/sequence/internal/match_poses.h"
 
 namespace whiteout::sensors {
@@ -16,30 +17,6 @@ namespace whiteout::sensors {
 namespace fs = std::filesystem;
 
 namespace {
-
-// Stamps of every `<t><ext>` file in `dir`, ascending; an absent folder has none. Hidden
-// files (editor or temp files) are skipped; other names must be timestamps.
-Result<std::vector<int64_t>> ListStamps(const fs::path& dir, const std::string& ext) {
-  std::vector<int64_t> stamps;
-  std::error_code ec;
-  if (!fs::exists(dir, ec)) return stamps;
-  if (!fs::is_directory(dir, ec)) return Error{dir.string() + ": is not a folder"};
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    const fs::path& p = it->path();
-    const std::string name = p.filename().string();
-    if (name.empty() || name[0] == '.' || p.extension() != ext) continue;
-    auto stamp = boreas::internal::StampFromFileName(p, ext);
-    if (!stamp.ok()) return stamp.error();
-    stamps.push_back(*stamp);
-  }
-  if (ec) return Error{dir.string() + ": cannot list folder: " + ec.message()};
-  std::sort(stamps.begin(), stamps.end());
-  const auto dup = std::adjacent_find(stamps.begin(), stamps.end());
-  if (dup != stamps.end()) {
-    return Error{dir.string() + ": two files have the timestamp " + std::to_string(*dup)};
-  }
-  return stamps;
-}
 
 // The pose file, or no rows when it is absent.
 Result<std::vector<boreas::PoseRecord>> ReadPosesIfPresent(const fs::path& path) {
@@ -63,10 +40,10 @@ Result<std::unique_ptr<BoreasFolder>> BoreasFolder::Open(const fs::path& dir,
   if (!calib.ok()) return calib.error();
   seq->calib_ = *calib;
 
-  auto lidar_times = ListStamps(dir / "lidar", ".bin");
+  auto lidar_times = internal::ListStamps(dir / "lidar", ".bin");
   if (!lidar_times.ok()) return lidar_times.error();
   seq->lidar_times_ = std::move(lidar_times).value();
-  auto radar_times = ListStamps(dir / "radar", ".png");
+  auto radar_times = internal::ListStamps(dir / "radar", ".png");
   if (!radar_times.ok()) return radar_times.error();
   seq->radar_times_ = std::move(radar_times).value();
 

@@ -4,6 +4,7 @@
 
 #include "sensors/radiate/radiate_folder.h"
 #include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/oxford_folder.h"
 
 namespace whiteout::sensors {
 
@@ -33,6 +34,15 @@ Result<OpenedSequence> OpenSequence(const fs::path& dir) {
     out.sequence = std::move(seq).value();
     return out;
   }
+  if (OxfordFolder::Detect(dir)) {
+    auto seq = OxfordFolder::Open(dir);
+    if (!seq.ok()) return seq.error();
+    out.layout = DatasetLayout::kOxford;
+    out.radar_model = (*seq)->RadarModel().Describe();
+    out.lidar_model = (*seq)->LidarModel().Describe();
+    out.sequence = std::move(seq).value();
+    return out;
+  }
   if (LooksLikeBoreas(dir)) {
     auto seq = BoreasFolder::Open(dir);
     if (!seq.ok()) return seq.error();
@@ -43,8 +53,9 @@ Result<OpenedSequence> OpenSequence(const fs::path& dir) {
     return out;
   }
   return Error{dir.string() + ": not a dataset folder whiteout reads: expected a Boreas " +
-               "sequence (calib/, applanix/, lidar/, radar/) or a RADIATE sequence " +
-               "(Navtech_Polar.txt, velo_lidar.txt, default-calib.yaml)"};
+               "sequence (calib/, applanix/, lidar/, radar/), a RADIATE sequence " +
+               "(Navtech_Polar.txt, velo_lidar.txt, default-calib.yaml) or an Oxford Radar " +
+               "RobotCar sequence (radar/, velodyne_left/, radar.timestamps)"};
 }
 
 }  // namespace whiteout::sensors

@@ -11,7 +11,7 @@
 
 namespace whiteout::sensors {
 
-enum class DatasetLayout { kBoreas, kRadiate };
+enum class DatasetLayout { kBoreas, kRadiate, kOxford };
 
 struct OpenedSequence {
   std::unique_ptr<Sequence> sequence;
@@ -21,8 +21,8 @@ struct OpenedSequence {
   std::string radar_model, lidar_model;
 };
 
-// Boreas: calib/, applanix/, lidar/ or radar/ inside. RADIATE: Navtech_Polar.txt or
-// velo_lidar.txt inside. Anything else is an error naming the folder and the layouts
+// RADIATE: Navtech_Polar.txt or velo_lidar.txt inside. Oxford Radar RobotCar:
+// velodyne_left/ or radar.timestamps inside. Boreas: calib/, applanix/, lidar/ or radar/. Anything else is an error naming the folder and the layouts
 // looked for.
 Result<OpenedSequence> OpenSequence(const std::filesystem::path& dir);
 

@@ -19,3 +19,14 @@ cc_test(
     srcs = ["match_poses_test.cc"],
     deps = [":match_poses", "//third_party:doctest_main"],
 )
+
+# `<t_us><ext>` scan files of a folder, listed by stamp.
+cc_library(
+    name = "list_stamps",
+    srcs = ["list_stamps.cc"],
+    hdrs = ["list_stamps.h"],
+    deps = [
+        "//core/base:result",
+        "//sensors/boreas/internal:file_io",
+    ],
+)
