@@ -57,7 +57,7 @@ struct Runs {
 // Both odometries, run once for the test cases below.
 const Runs& RunBoth() {
   static const Runs runs = [] {
-    auto opened = sensors::OpenSequence(testing::SharedDataPath("radiate-fog"));
+    auto opened = sensors::OpenSequenceDescribed(testing::SharedDataPath("radiate-fog"));
     REQUIRE_MESSAGE(opened.ok(), opened.error().message);
     REQUIRE(opened->layout == sensors::DatasetLayout::kRadiate);
     const sensors::Sequence& seq = *opened->sequence;

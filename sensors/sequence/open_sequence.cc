@@ -21,7 +21,7 @@ bool LooksLikeBoreas(const fs::path& dir) {
 
 }  // namespace
 
-Result<OpenedSequence> OpenSequence(const fs::path& dir) {
+Result<OpenedSequence> OpenSequenceDescribed(const fs::path& dir) {
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return Error{dir.string() + ": not a sequence folder"};
   OpenedSequence out;
@@ -56,6 +56,12 @@ Result<OpenedSequence> OpenSequence(const fs::path& dir) {
                "sequence (calib/, applanix/, lidar/, radar/), a RADIATE sequence " +
                "(Navtech_Polar.txt, velo_lidar.txt, default-calib.yaml) or an Oxford Radar " +
                "RobotCar sequence (radar/, velodyne_left/, radar.timestamps)"};
+}
+
+Result<std::unique_ptr<Sequence>> OpenSequence(const fs::path& dir) {
+  auto opened = OpenSequenceDescribed(dir);
+  if (!opened.ok()) return opened.error();
+  return std::move(opened->sequence);
 }
 
 }  // namespace whiteout::sensors

@@ -24,6 +24,10 @@ struct OpenedSequence {
 // RADIATE: Navtech_Polar.txt or velo_lidar.txt inside. Oxford Radar RobotCar:
 // velodyne_left/ or radar.timestamps inside. Boreas: calib/, applanix/, lidar/ or radar/. Anything else is an error naming the folder and the layouts
 // looked for.
-Result<OpenedSequence> OpenSequence(const std::filesystem::path& dir);
+Result<OpenedSequence> OpenSequenceDescribed(const std::filesystem::path& dir);
+
+// The same, the Sequence alone: a drop-in for BoreasFolder::Open in the commands.
+Result<std::unique_ptr<Sequence>> OpenSequence(const std::filesystem::path& dir);
+
 
 }  // namespace whiteout::sensors

@@ -53,7 +53,7 @@ fs::path MakeOxford(const char* name, int radar_rows = 400) {
 
 TEST_CASE("an Oxford Radar RobotCar folder written to spec reads as a Sequence") {
   const fs::path dir = MakeOxford("oxford_ok");
-  auto opened = OpenSequence(dir);
+  auto opened = OpenSequenceDescribed(dir);
   REQUIRE_MESSAGE(opened.ok(), opened.error().message);
   CHECK(opened->layout == DatasetLayout::kOxford);
   CHECK(Contains(opened->radar_model, "3768 bins x 0.0438 m"));
