@@ -78,6 +78,7 @@ cc_binary(
         "//eval:odometry_file",
         "//eval:odometry_report",
         "//sensors/sequence:boreas_folder",
+        "//sensors/sequence:open_sequence",
         "//sim/route",
         "//sim/sequence",
         "//sim/weather",

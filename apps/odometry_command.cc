@@ -9,13 +9,13 @@
 #include "apps/runner/odometry_runner.h"
 #include "core/base/atomic_file.h"
 #include "eval/odometry_file.h"
-#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/open_sequence.h"
 
 namespace whiteout::apps {
 
 int RunOdometryCommand(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
-      {"sequence", true, true, "Boreas sequence folder (real or simulated)"},
+      {"sequence", true, true, "sequence folder: Boreas (real or simulated), RADIATE or Oxford Radar RobotCar"},
       {"sensor", true, true, "lidar | radar"},
       {"out", true, true, "prediction file to write (devkit odometry format, <sequence>.txt)"},
       {"config", true, false, "YAML file overriding the paper's defaults"},
@@ -53,7 +53,7 @@ int RunOdometryCommand(int argc, char** argv) {
     fmt::print(stderr, "odometry: {}\n", config.error().message);
     return 1;
   }
-  auto seq = sensors::BoreasFolder::Open(*args->Get("sequence"));
+  auto seq = sensors::OpenSequence(*args->Get("sequence"));
   if (!seq.ok()) {
     fmt::print(stderr, "odometry: {}\n", seq.error().message);
     return 1;

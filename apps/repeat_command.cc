@@ -14,13 +14,13 @@
 #include "core/base/atomic_file.h"
 #include "core/map/map_io.h"
 #include "eval/localization_file.h"
-#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/open_sequence.h"
 
 namespace whiteout::apps {
 
 int RunRepeatCommand(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
-      {"sequence", true, true, "Boreas sequence folder (real or simulated) to localize"},
+      {"sequence", true, true, "sequence folder to localize: Boreas (real or simulated), RADIATE or Oxford"},
       {"map", true, true, "map directory written by `whiteout teach`"},
       {"sensor", true, true, "lidar | radar: the live sensor"},
       {"out", true, true, "localization file to write (Boreas format, <sequence>.txt)"},
@@ -59,7 +59,7 @@ int RunRepeatCommand(int argc, char** argv) {
     fmt::print(stderr, "repeat: {}\n", config.error().message);
     return 2;
   }
-  auto seq = sensors::BoreasFolder::Open(*args->Get("sequence"));
+  auto seq = sensors::OpenSequence(*args->Get("sequence"));
   if (!seq.ok()) {
     fmt::print(stderr, "repeat: {}\n", seq.error().message);
     return 1;

@@ -11,13 +11,13 @@
 #include "core/base/atomic_file.h"
 #include "core/map/map_io.h"
 #include "core/map/map_storage.h"
-#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/open_sequence.h"
 
 namespace whiteout::apps {
 
 int RunTeachCommand(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
-      {"sequence", true, true, "Boreas sequence folder (real or simulated) to teach along"},
+      {"sequence", true, true, "sequence folder to teach along: Boreas (real or simulated), RADIATE or Oxford"},
       {"sensor", true, true, "lidar | radar: what the map is built from"},
       {"out", true, true, "map directory to write"},
       {"config", true, false, "YAML file overriding the odometry's defaults"},
@@ -46,7 +46,7 @@ int RunTeachCommand(int argc, char** argv) {
     return 1;
   }
   config.odometry = *odometry;
-  auto seq = sensors::BoreasFolder::Open(*args->Get("sequence"));
+  auto seq = sensors::OpenSequence(*args->Get("sequence"));
   if (!seq.ok()) {
     fmt::print(stderr, "teach: {}\n", seq.error().message);
     return 1;

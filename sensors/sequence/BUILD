@@ -24,6 +24,9 @@ cc_library(
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
         "//sensors/boreas/internal:file_io",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
+        "//sensors/sequence/internal:list_stamps",
         "//sensors/sequence/internal:match_poses",
     ],
 )
@@ -39,6 +42,7 @@ cc_test(
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
+        "//sensors/model:sensors_yaml",
         "//tests/support:shared_data",
         "//third_party:doctest_main",
     ],
@@ -56,7 +60,9 @@ cc_library(
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
+        "//sensors/model:sensors_yaml",
         "//sensors/sequence/internal:match_poses",
+        "//core/base:atomic_file",
     ],
 )
 
@@ -70,6 +76,64 @@ cc_test(
         ":write_sequence",
         "//sensors/boreas:pose_csv",
         "//tests/support:shared_data",
+        "//third_party:doctest_main",
+    ],
+)
+
+# An Oxford Radar RobotCar folder (radar PNG, planar velodyne .bin) as a Sequence.
+cc_library(
+    name = "oxford_folder",
+    srcs = ["oxford_folder.cc"],
+    hdrs = ["oxford_folder.h"],
+    deps = [
+        ":sequence",
+        "//core/base:result",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:radar_png",
+        "//sensors/boreas/internal:file_io",
+        "//sensors/formats:float_cloud_bin",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
+        "//sensors/sequence/internal:list_stamps",
+    ],
+)
+
+cc_test(
+    name = "oxford_folder_test",
+    size = "small",
+    srcs = ["oxford_folder_test.cc"],
+    deps = [
+        ":open_sequence",
+        ":oxford_folder",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:radar_png",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
+
+# OpenSequence: detects a folder's dataset (Boreas, RADIATE, Oxford) and opens it.
+cc_library(
+    name = "open_sequence",
+    srcs = ["open_sequence.cc"],
+    hdrs = ["open_sequence.h"],
+    deps = [
+        ":boreas_folder",
+        ":oxford_folder",
+        ":sequence",
+        "//core/base:result",
+        "//sensors/radiate:radiate_folder",
+    ],
+)
+
+cc_test(
+    name = "open_sequence_test",
+    size = "small",
+    srcs = ["open_sequence_test.cc"],
+    deps = [
+        ":open_sequence",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
         "//third_party:doctest_main",
     ],
 )
