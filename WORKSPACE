@@ -41,3 +41,10 @@ new_local_repository(
     build_file = "//third_party:shared_data.BUILD",
     path = "../shared/data",
 )
+
+# Chart.js from Debian's libjs-chart.js: the report page inlines it (one offline file).
+new_local_repository(
+    name = "chartjs",
+    build_file = "//third_party:chartjs.BUILD",
+    path = "/usr/share/javascript/chart.js",
+)

@@ -12,6 +12,8 @@ int RunRegisterCommand(int argc, char** argv);
 int RunSimCommand(int argc, char** argv);
 int RunTeachCommand(int argc, char** argv);
 int RunRepeatCommand(int argc, char** argv);
+int RunReportCommand(int argc, char** argv);
+int RunExportCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
@@ -24,6 +26,9 @@ std::span<const Command> AllCommands() {
       {"repeat", "localize a sequence against a taught map (lidar-to-lidar, radar-to-radar, "
                  "radar-to-lidar)", RunRepeatCommand},
       {"eval", "Boreas odometry and localization metrics", RunEvalCommand},
+      {"report", "one offline HTML page of a results folder (plots, the paper's tables)",
+       RunReportCommand},
+      {"export", "write a map, a scan or a trajectory as PLY (Open3D)", RunExportCommand},
   };
   return kCommands;
 }

@@ -4,7 +4,7 @@
 # data, and score both with the Boreas devkit's odometry metric; then teach lidar and radar
 # maps on it, simulate the real 2021-09-02 drive along the same streets, localize it
 # lidar-to-lidar, radar-to-radar and radar-to-lidar, and score that with the Boreas
-# localization metric.
+# localization metric; last, write the report page (whiteout report) of all of it.
 # Environment: WHITEOUT_DEMO_OUT (default out/demo), DEMO_START_M, DEMO_LENGTH_M.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,10 +26,12 @@ echo "== 1/8 simulate ${LENGTH_M} m of the real drive from ${START_M} m (clear, 
 SEQ="$(ls "$OUT/sim")"
 
 echo "== 2/8 lidar odometry (CT-ICP, point-to-plane)"
-"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor lidar --out "$OUT/pred/lidar/$SEQ.txt"
+"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor lidar --out "$OUT/pred/lidar/$SEQ.txt" |
+  tee "$OUT/pred/lidar/$SEQ.log"
 
 echo "== 3/8 radar odometry (CT-ICP, point-to-point, Doppler-compensated)"
-"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor radar --out "$OUT/pred/radar/$SEQ.txt"
+"$W" odometry --sequence "$OUT/sim/$SEQ" --sensor radar --out "$OUT/pred/radar/$SEQ.txt" |
+  tee "$OUT/pred/radar/$SEQ.log"
 
 echo "== 4/8 Boreas odometry metric"
 "$W" eval odometry --pred "$OUT/pred/lidar" --gt "$OUT/sim" --dim 3 --out "$OUT/lidar_odometry.md"
@@ -49,7 +51,7 @@ for pipeline in lidar:lidar radar:radar radar:lidar; do
   live="${pipeline%%:*}"; map="${pipeline##*:}"
   mkdir -p "$OUT/loc/$live-to-$map"
   "$W" repeat --sequence "$OUT/sim/$REP" --map "$OUT/maps/$map" --sensor "$live" \
-    --out "$OUT/loc/$live-to-$map/$REP.txt"
+    --out "$OUT/loc/$live-to-$map/$REP.txt" | tee "$OUT/loc/$live-to-$map/$REP.log"
 done
 
 echo "== 8/8 Boreas localization metric"
@@ -58,4 +60,7 @@ for pipeline in lidar:lidar radar:radar radar:lidar; do
   "$W" eval localization --pred "$OUT/loc/$live-to-$map" --gt "$OUT/sim" --ref "$SEQ" \
     --ref-sensor "$map" --test-sensor "$live" --out "$OUT/$live-to-${map}_localization.md"
 done
+echo "== report: one offline page of every result, PNG copies of its plots beside it"
+"$W" report "$OUT" --out "$OUT/report.html" --png
 echo "results: $OUT/lidar_odometry.md, $OUT/radar_odometry.md, $OUT/*_localization.md"
+echo "report: $OUT/report.html (open it in a browser: xdg-open $OUT/report.html)"

@@ -37,3 +37,27 @@ cc_test(
         "@fmt",
     ],
 )
+
+# `whiteout report` opened in headless Chromium (Debian's chromium): no script errors,
+# every plot has data points, missing and corrupt inputs are marked; a screenshot goes to
+# the test's outputs. Page size and render time are printed (BENCHMARKS.md).
+cc_test(
+    name = "report_browser_test",
+    size = "medium",
+    srcs = ["report_browser_test.cc"],
+    deps = [
+        "//core/base:atomic_file",
+        "//core/map",
+        "//eval:localization_file",
+        "//eval:odometry_file",
+        "//eval/report",
+        "//eval/report:headless_chromium",
+        "//sensors/boreas:calib_file",
+        "//sensors/boreas:lidar_bin",
+        "//sensors/boreas:pose_csv",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)
