@@ -96,11 +96,15 @@ Folder BuildResultsFolder(const std::string& name) {
 
   // Odometry: ground truth T_vi = inv(T_enu_lidar) with a growing heading drift.
   fs::create_directories(f.root / "pred" / "lidar");
+  // Ground truth T_vi = T_applanix_lidar inv(T_enu_lidar) (eval/odometry_ground_truth.h),
+  // with a slowly growing drift.
+  auto calib = boreas::ReadCalibration(sim / kTeach);
+  REQUIRE_MESSAGE(calib.ok(), calib.error().message);
   std::vector<eval::StampedPose> pred;
   SE3 drift;
   for (size_t i = 0; i < teach.size(); ++i) {
-    if (i > 0) drift = drift * Perturb(rng, 0.002, 0.0002);
-    pred.push_back({teach[i].t_us, drift * teach[i].T_enu_sensor.Inverse()});
+    if (i > 0) drift = drift * Perturb(rng, 0.002, 0.0001);
+    pred.push_back({teach[i].t_us, drift * calib->T_applanix_lidar * teach[i].T_enu_sensor.Inverse()});
   }
   REQUIRE(eval::WriteOdometryFile(f.root / "pred/lidar" / (std::string(kTeach) + ".txt"), pred).ok());
   REQUIRE(WriteFileAtomically(f.root / "pred/lidar" / (std::string(kTeach) + ".log"),
@@ -190,7 +194,9 @@ Rendered Render(const Folder& f, const std::string& name) {
   auto result = eval::report::ElementText(*dom, "render-result");
   REQUIRE_MESSAGE(result.ok(), result.error().message);
   if (const char* outputs = std::getenv("TEST_UNDECLARED_OUTPUTS_DIR")) {
-    const Status shot = eval::report::Screenshot(page, fs::path(outputs) / (name + ".png"), options);
+    eval::report::ChromiumOptions tall = options;
+    tall.height = 5200;  // the whole page
+    const Status shot = eval::report::Screenshot(page, fs::path(outputs) / (name + ".png"), tall);
     CHECK_MESSAGE(shot.ok(), (shot.ok() ? "" : shot.error().message));
     fs::copy_file(page, fs::path(outputs) / (name + ".html"), fs::copy_options::overwrite_existing);
   }

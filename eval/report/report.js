@@ -143,16 +143,34 @@
     }
   }
 
-  function histogram(values, bins) {
+  // Counts of several series over shared bins, symmetric about zero.
+  function histogram(series, bins) {
     let m = 0;
-    for (const v of values) if (isFinite(v)) m = Math.max(m, Math.abs(v));
+    for (const values of series) for (const v of values) if (isFinite(v)) m = Math.max(m, Math.abs(v));
     m = m > 0 ? m : 1;
-    const counts = new Array(bins).fill(0);
-    for (const v of values) {
-      if (!isFinite(v)) continue;
-      counts[Math.min(bins - 1, Math.floor((v + m) / (2 * m) * bins))] += 1;
+    const labels = [];
+    for (let i = 0; i < bins; ++i) labels.push((-m + (i + 0.5) * 2 * m / bins).toPrecision(2));
+    const counts = series.map(values => {
+      const c = new Array(bins).fill(0);
+      for (const v of values)
+        if (isFinite(v)) c[Math.min(bins - 1, Math.floor((v + m) / (2 * m) * bins))] += 1;
+      return c;
+    });
+    return {labels: labels, counts: counts};
+  }
+  // Points of a time series with a break (null) across every lost stretch, so that the
+  // line does not bridge frames that were never localized.
+  function withBreaks(ts, ys, lost) {
+    const pts = [];
+    let k = 0;
+    for (let i = 0; i < ts.length; ++i) {
+      while (k < lost.length && lost[k][1] < ts[i]) {
+        if (i > 0 && lost[k][0] > ts[i - 1]) pts.push({x: 0.5 * (lost[k][0] + lost[k][1]), y: null});
+        ++k;
+      }
+      pts.push({x: ts[i], y: ys[i]});
     }
-    return counts.map((c, i) => ({x: -m + (i + 0.5) * 2 * m / bins, y: c}));
+    return pts;
   }
 
   function localization(d) {
@@ -175,28 +193,32 @@
         for (const [key, unit, label] of [['lateral_m', 'm', 'lateral'],
                                           ['longitudinal_m', 'm', 'longitudinal'],
                                           ['heading_deg', 'deg', 'heading']]) {
-          const pts = seq.t_s.map((t, i) => ({x: t, y: seq[key][i]}));
+          const pts = withBreaks(seq.t_s, seq[key], seq.lost);
           plot(sub, 'loc-' + p.name + '-' + label + '-' + seq.name,
                p.name + ' ' + label + ' error against time, ' + seq.name, {
             type: 'scatter',
-            data: {datasets: [line(label + ' error (' + unit + ')', pts, palette[label], {pointRadius: 1.5})]},
+            data: {datasets: [line(label + ' error (' + unit + ')', pts, palette[label],
+                                   {pointRadius: 1.5, spanGaps: false})]},
             options: {scales: {x: linear('time since the first live frame (s)'),
                                y: linear(label + ' error (' + unit + ')')},
                       plugins: {lostBands: {bands: seq.lost}}}
           }, 560, 220);
         }
-        const h = (key, label) => Object.assign(
-            dots(label, histogram(seq[key], 31), palette[label], 0),
-            {type: 'bar', barPercentage: 1.0, categoryPercentage: 1.0});
+        const bars = (keys, labels) => {
+          const h = histogram(keys.map(k => seq[k]), 31);
+          return {labels: h.labels, datasets: h.counts.map((c, i) => ({
+            label: labels[i], data: c, backgroundColor: palette[labels[i]],
+            barPercentage: 1.0, categoryPercentage: 0.9}))};
+        };
+        const axes = unit => ({x: {type: 'category', title: {display: true, text: 'error (' + unit + ')'}},
+                               y: linear('frames')});
         plot(sub, 'hist-' + p.name + '-m-' + seq.name, p.name + ' error histogram (m), ' + seq.name, {
-          type: 'bar',
-          data: {datasets: [h('lateral_m', 'lateral'), h('longitudinal_m', 'longitudinal')]},
-          options: {scales: {x: linear('error (m)'), y: linear('frames')}}
+          type: 'bar', data: bars(['lateral_m', 'longitudinal_m'], ['lateral', 'longitudinal']),
+          options: {scales: axes('m')}
         }, 420, 260);
         plot(sub, 'hist-' + p.name + '-deg-' + seq.name, p.name + ' heading error histogram (deg), ' + seq.name, {
-          type: 'bar',
-          data: {datasets: [h('heading_deg', 'heading')]},
-          options: {scales: {x: linear('error (deg)'), y: linear('frames')}}
+          type: 'bar', data: bars(['heading_deg'], ['heading']),
+          options: {scales: axes('deg')}
         }, 420, 260);
       }
     }
@@ -306,7 +328,7 @@
   const result = {
     errors: window.WHITEOUT_ERRORS,
     plots: charts.map(c => ({name: c.name,
-                             points: c.chart.data.datasets.reduce((n, d) => n + d.data.length, 0)})),
+                             points: c.chart.data.datasets.reduce((n, d) => n + d.data.filter(v => v !== null && !(v && v.y === null)).length, 0)})),
     missing: missing,
     render_ms: performance.now() - started
   };
