@@ -77,3 +77,10 @@ cc_library(
     hdrs = ["headless_chromium.h"],
     deps = ["//core/base:result"],
 )
+
+cc_test(
+    name = "run_log_test",
+    size = "small",
+    srcs = ["run_log_test.cc"],
+    deps = [":report", "//third_party:doctest_main"],
+)
