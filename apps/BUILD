@@ -49,13 +49,42 @@ cc_test(
     ],
 )
 
+# `whiteout export`: map, scan or trajectory as PLY through Open3D's writers.
+cc_library(
+    name = "export_command",
+    srcs = ["export_command.cc"],
+    deps = [
+        ":cli_args",
+        "//core/map",
+        "//eval:odometry_file",
+        "//eval/report:teach_vertex_poses",
+        "//sensors/radar",
+        "//sensors/sequence:boreas_folder",
+        "@fmt",
+        "@open3d",
+    ],
+    alwayslink = True,
+)
+
+cc_test(
+    name = "export_command_test",
+    srcs = ["export_command_test.cc"],
+    deps = [
+        ":export_command",
+        "//core/map",
+        "//eval:odometry_file",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@open3d",
+    ],
+)
+
 cc_binary(
     name = "whiteout",
     srcs = [
         "ablate_command.cc",
         "commands.cc",
         "eval_command.cc",
-        "export_command.cc",
         "main.cc",
         "odometry_command.cc",
         "register_command.cc",
@@ -88,6 +117,7 @@ cc_binary(
         "//sim/sequence",
         "//sim/weather",
         ":sim_command",
+        ":export_command",
         "@fmt",
         "@open3d",
     ],
