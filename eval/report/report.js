@@ -87,7 +87,9 @@
                                            config.options.plugins || {});
     charts.push({name: name, chart: new Chart(canvas.getContext('2d'), config)});
   }
-  function linear(title) { return {type: 'linear', title: {display: true, text: title}}; }
+  function linear(title) {
+    return {type: 'linear', title: {display: true, text: title}, ticks: {includeBounds: false}};
+  }
   function fromAbove(parent, name, title, datasets, size) {
     const limits = squareLimits(datasets.map(d => d.data));
     const x = Object.assign(linear('x (m)'), limits.x || {});
