@@ -49,6 +49,36 @@ cc_test(
     ],
 )
 
+# `whiteout export`: map, scan or trajectory as PLY through Open3D's writers.
+cc_library(
+    name = "export_command",
+    srcs = ["export_command.cc"],
+    deps = [
+        ":cli_args",
+        "//core/map",
+        "//eval:odometry_file",
+        "//eval/report:teach_vertex_poses",
+        "//sensors/radar",
+        "//sensors/sequence:boreas_folder",
+        "@fmt",
+        "@open3d",
+    ],
+    alwayslink = True,
+)
+
+cc_test(
+    name = "export_command_test",
+    srcs = ["export_command_test.cc"],
+    deps = [
+        ":export_command",
+        "//core/map",
+        "//eval:odometry_file",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@open3d",
+    ],
+)
+
 cc_binary(
     name = "whiteout",
     srcs = [
@@ -59,6 +89,7 @@ cc_binary(
         "odometry_command.cc",
         "register_command.cc",
         "repeat_command.cc",
+        "report_command.cc",
         "teach_command.cc",
     ],
     deps = [
@@ -77,12 +108,18 @@ cc_binary(
         "//eval:odometry_benchmark",
         "//eval:odometry_file",
         "//eval:odometry_report",
+        "//eval/report",
+        "//eval/report:headless_chromium",
+        "//eval/report:teach_vertex_poses",
+        "//sensors/boreas:lidar_bin",
+        "//sensors/radar",
         "//sensors/sequence:boreas_folder",
         "//sensors/sequence:open_sequence",
         "//sim/route",
         "//sim/sequence",
         "//sim/weather",
         ":sim_command",
+        ":export_command",
         "@fmt",
         "@open3d",
     ],

@@ -25,6 +25,10 @@ LocalizationConfig Common() {
   c.max_vertex_distance_m = 20.0;
   // Lost after 2 s without a localization (20 lidar sweeps, 8 radar scans): search again.
   c.lost_after_s = 2.0;
+  // Degenerate: the points cannot pin the weakest horizontal direction to 0.5 m (1 sigma),
+  // so the answer there is the prior's. On the 150 m simulated repeat the weakest 1-sigma
+  // reached 0.064 m (lidar-to-lidar), 0.058 m (radar-to-radar), 0.20 m (radar-to-lidar).
+  c.max_weakest_sigma_m = 0.5;
   return c;
 }
 

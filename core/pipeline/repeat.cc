@@ -12,6 +12,12 @@ namespace whiteout::pipeline {
 
 using geometry::Matrix6d;
 
+namespace {
+// At most this many re-searches along the map's chain for the closest vertex (each reaches
+// LocalizationPriorConfig::search_window vertices further: 20 x 5 x 10 m = 1 km).
+constexpr int kMaxPriorHops = 20;
+}  // namespace
+
 Repeat::Repeat(Odometry odometry, std::unique_ptr<map::PoseGraph> map, Localizer localizer)
     : odometry_(std::move(odometry)), map_(std::move(map)), localizer_(std::move(localizer)) {
   const LocalizationConfig& lc = localizer_.config();
@@ -63,6 +69,15 @@ Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
       *map_, m_prime_, map::Compose(since_rprime_.T_ra(), T_rprime_mprime_),
       localizer_.config().prior);
   if (!prior.ok()) return Error{"repeat: localization prior: " + prior.error().message};
+  // The search looks a few vertices either side of m'; after a long stretch without a
+  // localization the robot can be beyond them, so follow the chain while the closest vertex
+  // keeps moving (each hop composes the map's own edges onto the prior).
+  for (int hop = 0; hop < kMaxPriorHops; ++hop) {
+    auto further = map::FindClosestMapVertex(*map_, prior->m, prior->T_rm_check,
+                                             localizer_.config().prior);
+    if (!further.ok() || further->m == prior->m) break;
+    prior = std::move(further);
+  }
   const LocalizationConfig& lc = localizer_.config();
   const bool search = searching(f.stamp_us);
   if (prior->distance_m > lc.max_vertex_distance_m) {
