@@ -46,6 +46,12 @@ cc_library(
     ],
 )
 
+cc_test(
+    name = "odometry_config_test",
+    srcs = ["odometry_config_test.cc"],
+    deps = [":odometry_runner", "//third_party:doctest_main"],
+)
+
 cc_library(
     name = "simulated_odometry",
     srcs = ["simulated_odometry.cc"],

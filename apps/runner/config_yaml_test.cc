@@ -72,6 +72,34 @@ TEST_CASE("malformed YAML and a missing file are clear errors") {
   CHECK(missing.error().message.find("no such config file") != std::string::npos);
 }
 
+TEST_CASE("a folder given as the config file is an error, not a crash") {
+  const char* t = std::getenv("TEST_TMPDIR");
+  const auto dir = std::filesystem::path(t ? t : "/tmp") / "a_folder.yaml";
+  std::filesystem::create_directories(dir);
+  auto doc = ConfigDocument::Load(dir);
+  REQUIRE_FALSE(doc.ok());
+  CHECK(doc.error().message.find("a_folder.yaml: is a folder") != std::string::npos);
+}
+
+TEST_CASE("a key given twice is an error naming the file, the key and both lines") {
+  auto doc = ConfigDocument::Load(
+      WriteTemp("twice.yaml", "example:\n  voxel_m: 0.5\n  max_points: 3\n  voxel_m: 0.9\n"));
+  REQUIRE_FALSE(doc.ok());
+  const std::string& m = doc.error().message;
+  CHECK(m.find("twice.yaml:4: key 'example.voxel_m' appears twice (first on line 2)") !=
+        std::string::npos);
+  auto sections = ConfigDocument::Load(WriteTemp("twice2.yaml", "example: {}\nexample: {}\n"));
+  REQUIRE_FALSE(sections.ok());
+  CHECK(sections.error().message.find("key 'example' appears twice") != std::string::npos);
+}
+
+TEST_CASE("a key that is not a plain name is an error, not an exception") {
+  auto doc = ConfigDocument::Load(WriteTemp("complex.yaml", "? [a, b]\n: 1\n"));
+  REQUIRE_FALSE(doc.ok());
+  CHECK(doc.error().message.find("complex.yaml:1: a key under '(top level)' is not a plain name") !=
+        std::string::npos);
+}
+
 TEST_CASE("the effective configuration reads back to the same values") {
   ExampleConfig c;
   c.voxel_m = 0.25;

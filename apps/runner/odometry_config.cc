@@ -4,6 +4,8 @@
 
 #include "apps/runner/config_binders.h"
 #include "apps/runner/config_yaml.h"
+#include "sensors/lidar/lidar_preprocess.h"
+#include "sensors/radar/radar_detect.h"
 
 namespace whiteout::runner {
 
@@ -66,6 +68,10 @@ Status ValidateOdometryConfig(const OdometryConfig& c) {
                  "): neighbours beyond one voxel are never searched"};
   for (int i = 0; i < 6; ++i)
     if (!(c.ct_icp.qc_diag[i] > 0.0)) return Error{"ct_icp.qc_diag entries must be positive"};
+  // The sensor's preprocessing too, so a bad value is reported at load time with the file.
+  const Status pre = c.sensor == sensors::Sensor::kLidar ? lidar::ValidateConfig(c.lidar)
+                                                         : radar::ValidateConfig(c.radar);
+  if (!pre.ok()) return pre.error();
   return Ok{};
 }
 

@@ -39,6 +39,38 @@ std::string ColumnName(size_t c) {
   return "column " + std::to_string(c + 1) + " (" + std::string(kPoseCsvColumns[c]) + ")";
 }
 
+// Bounds of a vehicle pose on Earth; a value past them is a corrupt row, and letting it
+// through would build a world around a point 1e308 m away or roll one frame by 1e6 rad.
+// UTM: easting < 1e6 m, northing < 1e7 m; the Earth's surface lies within -500..9000 m.
+constexpr double kMaxAbsHorizontalM = 1e7;
+constexpr double kMaxAbsAltitudeM = 1e4;
+// Applanix angles are wrapped to [-pi, pi]; allow one full turn either way.
+constexpr double kMaxAbsAngleRad = 2.0 * M_PI;
+// A road vehicle: the Boreas drives peak at 21.7 m/s between rows and 0.83 rad/s
+// (measured over ../shared/data/boreas-gt); 100 m/s and 10 rad/s leave a wide margin.
+constexpr double kMaxSpeedMps = 100.0;
+constexpr double kMaxAngularRateRadps = 10.0;
+
+// Physical plausibility of columns 1..12 of one row; an empty string when plausible.
+std::string ImplausibleField(const double v[13]) {
+  auto fmt = [](size_t c, double x, const std::string& limit) {
+    char buf[32];
+    const auto r = std::to_chars(buf, buf + sizeof(buf), x);
+    return ColumnName(c) + ": " + std::string(buf, r.ptr) + " is " + limit;
+  };
+  for (size_t c : {1, 2})
+    if (std::abs(v[c]) > kMaxAbsHorizontalM) return fmt(c, v[c], "beyond +-1e7 m (UTM)");
+  if (std::abs(v[3]) > kMaxAbsAltitudeM) return fmt(3, v[3], "beyond +-1e4 m");
+  if (std::sqrt(v[4] * v[4] + v[5] * v[5] + v[6] * v[6]) > kMaxSpeedMps)
+    return "velocity (" + std::to_string(v[4]) + ", " + std::to_string(v[5]) + ", " +
+           std::to_string(v[6]) + ") m/s is faster than 100 m/s";
+  for (size_t c : {7, 8, 9})
+    if (std::abs(v[c]) > kMaxAbsAngleRad) return fmt(c, v[c], "outside [-2 pi, 2 pi] rad");
+  for (size_t c : {10, 11, 12})
+    if (std::abs(v[c]) > kMaxAngularRateRadps) return fmt(c, v[c], "beyond +-10 rad/s");
+  return {};
+}
+
 void AppendDouble(std::string& out, double v) {
   char buf[32];
   const auto r = std::to_chars(buf, buf + sizeof(buf), v);
@@ -149,6 +181,19 @@ Result<std::vector<PoseRecord>> ReadPoseCsv(const std::filesystem::path& path) {
       return Error{Where(path, line_no) + ": " + ColumnName(0) + ": time " +
                    std::to_string(t_us) + " us does not increase (previous row " +
                    std::to_string(poses.back().t_us) + " us)"};
+    }
+    if (const std::string bad = ImplausibleField(v); !bad.empty()) {
+      return Error{Where(path, line_no) + ": " + bad};
+    }
+    if (!poses.empty()) {
+      const double jump_m =
+          (Eigen::Vector3d(v[1], v[2], v[3]) - poses.back().T_enu_sensor.Translation()).norm();
+      const double dt_s = double(t_us - poses.back().t_us) * 1e-6;
+      if (jump_m > kMaxSpeedMps * dt_s) {
+        return Error{Where(path, line_no) + ": the position jumps " + std::to_string(jump_m) +
+                     " m in " + std::to_string(dt_s) + " s from the previous row (faster than " +
+                     "100 m/s)"};
+      }
     }
 
     PoseRecord p;

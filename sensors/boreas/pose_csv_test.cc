@@ -80,7 +80,7 @@ TEST_CASE("pose CSV write then read is exact") {
     p.pitch_rad = 0.05 * u(rng);
     p.yaw_rad = 3.0 * u(rng);
     p.T_enu_sensor = geometry::PoseFromBoreas(
-        Eigen::Vector3d(623425.0 + 1000 * u(rng), 4848821.0 + 1000 * u(rng), 150 + u(rng)),
+        Eigen::Vector3d(623425.0 + i + u(rng), 4848821.0 + i + u(rng), 150 + u(rng)),
         p.roll_rad, p.pitch_rad, p.yaw_rad);
     p.velocity_enu = Eigen::Vector3d(10 * u(rng), 10 * u(rng), u(rng) * 1e-7);
     p.angular_velocity_sensor = Eigen::Vector3d(u(rng), u(rng) * 1e-300, u(rng));
@@ -90,7 +90,7 @@ TEST_CASE("pose CSV write then read is exact") {
   poses.push_back(PoseRecordFromTransform(
       poses.back().t_us + 100000,
       geometry::SE3(geometry::SO3::Exp(Eigen::Vector3d(0.1, -0.2, 2.5)),
-                    Eigen::Vector3d(1.0 / 3.0, 2, 3)),
+                    poses.back().T_enu_sensor.Translation() + Eigen::Vector3d(1.0 / 3.0, 2, 3)),
       Eigen::Vector3d(1, 2, 3), Eigen::Vector3d(0, 0, 0.5)));
   REQUIRE(WritePoseCsv(poses, dir / "camera_poses.csv").ok());
   const auto back = ReadPoseCsv(dir / "camera_poses.csv");
@@ -192,6 +192,31 @@ TEST_CASE("empty pose CSV, header-only CSV, times going backwards") {
   r = ReadPoseCsv(dir / "missing.csv");
   REQUIRE_FALSE(r.ok());
   CHECK(Contains(r.error().message, "missing.csv: file does not exist"));
+}
+
+TEST_CASE("pose CSV rows that no vehicle can produce name the file, line and column") {
+  const fs::path dir = TempDir("pose_implausible");
+  const std::string ok_row = "1000000,623425.5,4848821.25,153.75,1,0,0,0.01,-0.02,0.5,0,0,0\n";
+  auto error_of = [&](const char* name, const std::string& rows) {
+    WriteText(dir / name, std::string(kHeader) + rows);
+    const auto r = ReadPoseCsv(dir / name);
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+  };
+  // The easting 1e308 that made `whiteout sim` build a world without bound.
+  std::string m = error_of("far.csv", ok_row + "1100000,1e308,4848821.25,153.75,1,0,0,0,0,0.5,0,0,0\n");
+  CHECK(Contains(m, "far.csv:3: column 2 (easting): 1e+308 is beyond +-1e7 m"));
+  m = error_of("roll.csv", ok_row + "1100000,623425.6,4848821.25,153.75,1,0,0,1e6,0,0.5,0,0,0\n");
+  CHECK(Contains(m, "roll.csv:3: column 8 (roll): 1e+06 is outside [-2 pi, 2 pi] rad"));
+  // One row 1000 m off: it used to cut the simulated window silently.
+  m = error_of("jump.csv", ok_row + "1100000,624425.5,4848821.25,153.75,1,0,0,0,0,0.5,0,0,0\n");
+  CHECK(Contains(m, "jump.csv:3: the position jumps 1000.000000 m in 0.100000 s"));
+  m = error_of("alt.csv", "1000000,623425.5,4848821.25,1e5,1,0,0,0,0,0.5,0,0,0\n");
+  CHECK(Contains(m, "alt.csv:2: column 4 (altitude)"));
+  m = error_of("vel.csv", "1000000,623425.5,4848821.25,150,1e3,0,0,0,0,0.5,0,0,0\n");
+  CHECK(Contains(m, "vel.csv:2: velocity"));
+  m = error_of("rate.csv", "1000000,623425.5,4848821.25,150,1,0,0,0,0,0.5,0,0,50\n");
+  CHECK(Contains(m, "rate.csv:2: column 13 (angvel_x)"));
 }
 
 }  // namespace

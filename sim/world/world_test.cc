@@ -72,6 +72,18 @@ TEST_CASE("Build rejects unusable routes") {
   CHECK(w.error().message.find("sim/world") == 0);
 }
 
+TEST_CASE("Build refuses a centerline far beyond any drive instead of growing without bound") {
+  // A ground-truth row with easting 1e308 made the layout loop (and allocate) forever.
+  WorldConfig c = TestConfig();
+  c.centerline_enu.push_back(Eigen::Vector3d(1e308, 0, 0));
+  auto w = World::Build(c);
+  REQUIRE_FALSE(w.ok());
+  CHECK(w.error().message.find("more than the 100 km") != std::string::npos);
+  c = TestConfig();
+  c.centerline_enu.push_back(c.centerline_enu.back() + Eigen::Vector3d(2e5, 0, 0));
+  CHECK_FALSE(World::Build(c).ok());
+}
+
 TEST_CASE("road follows the route's altitude; curbs and sidewalks beside it") {
   const WorldConfig c = TestConfig();
   const auto w = BuildOrDie(c);

@@ -22,6 +22,13 @@ Result<RouteFrame> RouteFrame::Build(const std::vector<Eigen::Vector3d>& centerl
   }
   const double total = cum.back();
   if (total < 1.0) return Error{"sim/world: route centerline is shorter than 1 m"};
+  // The world's size (and memory) grows with the route; a Boreas drive is under 10 km,
+  // so a longer centerline is a corrupt pose, not a route, and must not be built.
+  constexpr double kMaxRouteLengthM = 100e3;
+  if (!(total <= kMaxRouteLengthM)) {
+    return Error{"sim/world: route centerline is " + std::to_string(total) +
+                 " m long, more than the 100 km a simulated world is built for"};
+  }
 
   RouteFrame f;
   f.spacing_m_ = spacing_m;
