@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/LU>
 #include <fstream>
 #include <iterator>
@@ -11,6 +12,34 @@
 #include "eval/internal/text_fields.h"
 
 namespace whiteout::eval {
+namespace {
+
+// A live frame sits metres from its map vertex; 1e6 m is beyond any drive, and squaring a
+// translation near 1e300 in the metrics overflows to inf.
+constexpr double kMaxTranslationM = 1e6;
+
+// Empty when `info` is a usable inverse covariance: symmetric and positive definite
+// (a zero or indefinite one makes the consistency score meaningless).
+std::string InformationProblem(const geometry::Matrix6d& info) {
+  const double scale = info.cwiseAbs().maxCoeff();
+  if (!(scale > 0.0)) return "the 6x6 inverse covariance is zero";
+  const double asym = (info - info.transpose()).cwiseAbs().maxCoeff();
+  if (asym > 1e-6 * scale) {
+    return fmt::format("the 6x6 inverse covariance is not symmetric (max |A - A^T| = {:.3g})",
+                       asym);
+  }
+  Eigen::SelfAdjointEigenSolver<geometry::Matrix6d> eig(0.5 * (info + info.transpose()),
+                                                        Eigen::EigenvaluesOnly);
+  const double smallest = eig.eigenvalues()(0);
+  if (eig.info() != Eigen::Success || !(smallest > 0.0)) {
+    return fmt::format("the 6x6 inverse covariance is not positive definite (smallest "
+                       "eigenvalue {:.3g})",
+                       smallest);
+  }
+  return {};
+}
+
+}  // namespace
 
 Result<std::vector<LocalizationEstimate>> ReadLocalizationFile(const std::filesystem::path& path) {
   std::ifstream in(path);
@@ -53,10 +82,17 @@ Result<std::vector<LocalizationEstimate>> ReadLocalizationFile(const std::filesy
       return Error{where + fmt::format("the 3x3 block is not a rotation (|C^T C - I| = {:.3g})",
                                        orth)};
     }
+    const double translation_m = m.topRightCorner<3, 1>().cwiseAbs().maxCoeff();
+    if (!(translation_m <= kMaxTranslationM)) {
+      return Error{where + fmt::format("a translation component is {:.3g} m, beyond the {:.0e} m "
+                                       "of any drive",
+                                       translation_m, kMaxTranslationM)};
+    }
     e.T_s1_s2 = geometry::SE3::FromMatrix(m);
     if (f.size() == 50) {
       geometry::Matrix6d info;
       for (int k = 0; k < 36; ++k) info(k / 6, k % 6) = v[static_cast<size_t>(12 + k)];
+      if (const std::string bad = InformationProblem(info); !bad.empty()) return Error{where + bad};
       e.information = info;
     }
     if (!out.empty()) {

@@ -67,6 +67,32 @@ void CheckError(const std::string& name, const std::string& text, const std::str
   CHECK(read.error().message.find(expected) != std::string::npos);
 }
 
+TEST_CASE("a zero, indefinite or asymmetric inverse covariance or a 1e300 translation is refused") {
+  const std::string head = "1630597331058472 1628184886518266 1 0 0 0 0 1 0 0 0 0 1 0";
+  auto line_with = [&](const geometry::Matrix6d& info) {
+    std::string s = head;
+    for (int k = 0; k < 36; ++k) s += " " + std::to_string(info(k / 6, k % 6));
+    return s + "\n";
+  };
+  auto error_of = [](const char* name, const std::string& text) {
+    const auto r = ReadLocalizationFile(WriteText(name, text));
+    REQUIRE_FALSE(r.ok());
+    return r.error().message;
+  };
+  CHECK(error_of("zero.txt", line_with(geometry::Matrix6d::Zero()))
+            .find("zero.txt:1: the 6x6 inverse covariance is zero") != std::string::npos);
+  CHECK(error_of("negative.txt", line_with(-geometry::Matrix6d::Identity()))
+            .find("negative.txt:1: the 6x6 inverse covariance is not positive definite") !=
+        std::string::npos);
+  geometry::Matrix6d asym = geometry::Matrix6d::Identity();
+  asym(0, 1) = 0.5;
+  CHECK(error_of("asym.txt", line_with(asym)).find("asym.txt:1: the 6x6 inverse covariance is "
+                                                   "not symmetric") != std::string::npos);
+  CHECK(error_of("far.txt", "1630597331058472 1628184886518266 1 0 0 1e300 0 1 0 0 0 0 1 0\n")
+            .find("far.txt:1: a translation component is 1e+300 m") != std::string::npos);
+  CHECK(ReadLocalizationFile(WriteText("pd.txt", line_with(geometry::Matrix6d::Identity()))).ok());
+}
+
 TEST_CASE("malformed localization files give errors naming file and line") {
   const std::string pose = " 1 0 0 0 0 1 0 0 0 0 1 0";
   std::string info;

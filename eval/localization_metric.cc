@@ -101,6 +101,11 @@ Result<LocalizationResult> EvaluateLocalizationSequence(
   const auto n = static_cast<double>(estimates.size());
   for (size_t k = 0; k < 6; ++k) r.rmse[k] = std::sqrt(sum_sq[k] / n);
   if (has_info) r.consistency = std::sqrt(std::max(0.0, consistency_sum / n / 6.0));
+  // Never report inf or nan as a score: it means an input escaped the readers' checks.
+  for (double x : r.rmse)
+    if (!std::isfinite(x)) return Error{"the localization error is not finite"};
+  if (r.consistency && !std::isfinite(*r.consistency))
+    return Error{"the localization consistency is not finite"};
   return r;
 }
 

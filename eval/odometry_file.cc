@@ -13,6 +13,9 @@ namespace whiteout::eval {
 namespace {
 
 constexpr double kRotationTolerance = 1e-2;
+// T_vi may be expressed in UTM (the devkit's ground truth is), whose coordinates stay
+// below 1e7 m; squaring a translation near 1e300 in the metrics overflows to inf.
+constexpr double kMaxTranslationM = 2e7;
 
 }  // namespace
 
@@ -52,6 +55,12 @@ Result<std::vector<StampedPose>> ReadOdometryFile(const std::filesystem::path& p
       return Error{where + fmt::format("the 3x3 block is not a rotation (|C^T C - I| = {:.3g}, "
                                        "det = {:.3g})",
                                        orth, C.determinant())};
+    }
+    const double translation_m = m.topRightCorner<3, 1>().cwiseAbs().maxCoeff();
+    if (!(translation_m <= kMaxTranslationM)) {
+      return Error{where + fmt::format("a translation component is {:.3g} m, beyond the {:.0e} m "
+                                       "of any drive",
+                                       translation_m, kMaxTranslationM)};
     }
     if (!poses.empty() && *t_us <= poses.back().t_us) {
       return Error{where + fmt::format("timestamp {} is not after the previous line's {}", *t_us,

@@ -79,6 +79,9 @@ TEST_CASE("malformed prediction files give errors naming file and line") {
   CheckError("rot.txt", "1000 2 0 0 0 0 1 0 0 0 0 1 0\n", ":1: the 3x3 block is not a rotation");
   CheckError("mirror.txt", "1000 -1 0 0 0 0 1 0 0 0 0 1 0\n", ":1: the 3x3 block is not a rotation");
   CheckError("empty.txt", "\n\n", "no poses in odometry file");
+  // A 1e300 translation gave drift `inf` with exit 0.
+  CheckError("huge.txt", "1000 1 0 0 1e300 0 1 0 0 0 0 1 0\n",
+             ":1: a translation component is 1e+300 m, beyond the 2e+07 m of any drive");
   const auto missing = ReadOdometryFile(TempDir() / "does_not_exist.txt");
   REQUIRE_FALSE(missing.ok());
   CHECK(missing.error().message.find("cannot open odometry file") != std::string::npos);

@@ -97,6 +97,9 @@ Result<OdometryError> SummarizeSegmentErrors(std::span<const SegmentError> segme
     r.t_err_percent_by_length[j] = 100.0 * t_len[j] / c;
     r.r_err_deg_per_m_by_length[j] = kDegPerRad * r_len[j] / c;
   }
+  // Never report inf or nan as a score: it means an input escaped the readers' checks.
+  if (!std::isfinite(r.t_err_percent) || !std::isfinite(r.r_err_deg_per_m))
+    return Error{"the odometry drift is not finite"};
   return r;
 }
 

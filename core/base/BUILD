@@ -26,6 +26,19 @@ cc_test(
     deps = [":atomic_file", "//third_party:doctest_main"],
 )
 
+# Removal of `.<name>.<kind>.<pid>` work folders whose process died.
+cc_library(
+    name = "stale_work_folders",
+    srcs = ["stale_work_folders.cc"],
+    hdrs = ["stale_work_folders.h"],
+)
+
+cc_test(
+    name = "stale_work_folders_test",
+    srcs = ["stale_work_folders_test.cc"],
+    deps = [":stale_work_folders", "//third_party:doctest_main"],
+)
+
 # Wall and CPU timing of repeated runs, for the benchmarks.
 cc_library(
     name = "run_timer",

@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -34,6 +36,20 @@ TEST_CASE("atomic write into an unwritable place names the path") {
   const Status s = WriteFileAtomically(blocker / "inside.txt", "y");
   REQUIRE_FALSE(s.ok());
   CHECK(s.error().message.find("not_a_dir") != std::string::npos);
+}
+
+TEST_CASE("a failed write names the path and the system's reason") {
+  const auto dir = TempDir() / "atomic_errno";
+  std::filesystem::create_directories(dir / ("result.txt.tmp." + std::to_string(getpid())));
+  // The temporary's name is taken by a folder: open fails with EISDIR.
+  const Status s = WriteFileAtomically(dir / "result.txt", "x");
+  REQUIRE_FALSE(s.ok());
+  CHECK(s.error().message.find("Is a directory") != std::string::npos);
+  const Status d = WriteFileDurably(dir / "missing" / "f.txt", "x");
+  REQUIRE_FALSE(d.ok());
+  CHECK(d.error().message.find("No such file or directory") != std::string::npos);
+  CHECK(SyncFolder(dir).ok());
+  CHECK_FALSE(SyncFolder(dir / "missing").ok());
 }
 
 }  // namespace

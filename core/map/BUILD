@@ -24,7 +24,9 @@ cc_library(
         "vertex_policy.h",
     ],
     deps = [
+        "//core/base:atomic_file",
         "//core/base:result",
+        "//core/base:stale_work_folders",
         "//core/cloud:point_cloud",
         "//core/geometry",
         "//core/map/internal",

@@ -14,6 +14,8 @@
 #include <system_error>
 #include <vector>
 
+#include "core/base/atomic_file.h"
+#include "core/base/stale_work_folders.h"
 #include "core/map/internal/format.h"
 #include "core/map/internal/submap_file.h"
 
@@ -24,12 +26,7 @@ namespace {
 constexpr int kFormatVersion = 1;
 
 Status WriteWholeFile(const fs::path& path, const std::string& bytes) {
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) return Error{path.string() + ": cannot open for writing"};
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  out.flush();
-  if (!out) return Error{path.string() + ": write failed (disk full?)"};
-  return Ok{};
+  return WriteFileDurably(path, bytes);
 }
 
 Result<std::string> ReadWholeFile(const fs::path& path) {
@@ -243,6 +240,11 @@ Result<PoseGraph> ParseGraph(const std::string& text, const std::string& file,
       return p.Fail(line, "rotation block is not a rotation (|C^T C - I| = " +
                               internal::Short(orthogonality) + ")");
     }
+    // Vertices are ~10 m apart and localization joins nearby ones: an edge longer than
+    // 1e4 m is a corrupt number, which would put a submap out of reach of every scan.
+    if (!(T.topRightCorner<3, 1>().cwiseAbs().maxCoeff() <= 1e4)) {
+      return p.Fail(line, "edge translation beyond 1e4 m");
+    }
     e.T_to_from = geometry::SE3::FromMatrix(T);
     for (int k = 0; k < 36; ++k) {
       if (Status s = p.Number(line, 16 + k, "covariance entry", &e.covariance(k / 6, k % 6)); !s) {
@@ -311,10 +313,14 @@ Status SaveMap(const PoseGraph& graph, const fs::path& map_dir) {
   const std::string name = target.filename().string();
   const fs::path staging = parent / ("." + name + ".staging." + pid);
   const fs::path aside = parent / ("." + name + ".old." + pid);
-  fs::remove_all(staging, ec);  // a leftover of a crashed save by a process with our pid
+  // Leftovers of saves killed mid-way: by a process with our pid, then by dead ones.
+  fs::remove_all(staging, ec);
+  RemoveStaleWorkFolders(parent, "staging");
+  RemoveStaleWorkFolders(parent, "old");
   fs::create_directories(staging / kSubmapFolderName, ec);
   if (ec) {
-    fs::remove_all(staging, ec);
+    std::error_code ignored;  // keep ec: its message is the reason
+    fs::remove_all(staging, ignored);
     return Error{staging.string() + ": cannot create the staging folder: " + ec.message()};
   }
 
@@ -341,8 +347,11 @@ Status SaveMap(const PoseGraph& graph, const fs::path& map_dir) {
   if (Status s = WriteWholeFile(staging / kGraphFileName, GraphText(graph)); !s) {
     return fail(s.error());
   }
+  // The names inside the staging folder reach the disk before the swap, the swap after.
+  if (Status s = SyncFolder(staging / kSubmapFolderName); !s) return fail(s.error());
+  if (Status s = SyncFolder(staging); !s) return fail(s.error());
   if (Status s = ReplaceDirectory(staging, target, aside); !s) return fail(s.error());
-  return Ok{};
+  return SyncFolder(parent);
 }
 
 Result<PoseGraph> LoadMap(const fs::path& map_dir) {

@@ -1,6 +1,8 @@
 #include "core/map/map_io.h"
 
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -365,6 +367,30 @@ TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
   d = fresh("short_edge");
   Edit(d / "graph.txt", "\nedge 0 1 temporal ", "\nedge 0 1 temporal 1 ");
   CHECK(Contains(LoadError(d), "'edge' line has 53 fields, expected 52"));
+}
+
+// The id of a process that has exited and been reaped.
+long DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+
+TEST_CASE("The next save removes the staging folders of killed saves, not of running ones") {
+  const fs::path root = FreshTestDir("map_stale_staging");
+  const std::string dead = std::to_string(DeadPid());
+  const std::string live = std::to_string(static_cast<long>(getppid()));
+  fs::create_directories(root / (".map.staging." + dead) / "submaps");
+  WriteText(root / (".map.staging." + dead) / "submaps" / "0.bin", "half");
+  fs::create_directories(root / (".other.old." + dead));
+  fs::create_directories(root / (".map.staging." + live));
+  REQUIRE(SaveMap(MakeGraph(3), root / "map").ok());
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(root)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{".map.staging." + live, "map"});
 }
 
 TEST_CASE("A failed save leaves no partial map and keeps the existing map intact") {

@@ -84,6 +84,14 @@ Result<geometry::SE3> ReadTransform(const std::filesystem::path& path) {
     return Error{path.string() + ": rotation block is not a rotation (|C^T C - I| = " +
                  std::to_string(orth_err) + ", det = " + std::to_string(C.determinant()) + ")"};
   }
+  // An extrinsic joins two sensors on one vehicle (Boreas: under 2 m apart); 100 m is a
+  // corrupt file, and a 1e308 entry would put every point at infinity.
+  constexpr double kMaxExtrinsicTranslationM = 100.0;
+  const double t_m = T.topRightCorner<3, 1>().cwiseAbs().maxCoeff();
+  if (!(t_m <= kMaxExtrinsicTranslationM)) {
+    return Error{path.string() + ": translation entry " + std::to_string(t_m) +
+                 " m is beyond the 100 m between two sensors on one vehicle"};
+  }
   return geometry::SE3::FromMatrix(T);
 }
 

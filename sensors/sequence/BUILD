@@ -51,7 +51,9 @@ cc_library(
     hdrs = ["write_sequence.h"],
     deps = [
         ":sequence",
+        "//core/base:atomic_file",
         "//core/base:result",
+        "//core/base:stale_work_folders",
         "//sensors/boreas:calib_file",
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",

@@ -88,7 +88,7 @@ Folder MakeFolder(const char* name) {
   }
   for (int64_t t : {int64_t{1628184886518266}, int64_t{1628184886621965}, int64_t{1628184886725000}}) {
     lidar_poses.push_back(boreas::PoseRecordFromTransform(
-        t, geometry::SE3(geometry::SO3(), Eigen::Vector3d(double(t % 1000000), 0, 0)), {2, 0, 0}, {}));
+        t, geometry::SE3(geometry::SO3(), Eigen::Vector3d(1e-6 * double(t % 1000000), 0, 0)), {2, 0, 0}, {}));
   }
   std::sort(lidar_poses.begin(), lidar_poses.end(),
             [](const auto& a, const auto& b) { return a.t_us < b.t_us; });
@@ -120,7 +120,7 @@ TEST_CASE("a folder with scans: sorted frames, frames matched to pose rows, scan
   for (size_t i = 0; i < 3; ++i) {
     CHECK(gt[i].t_us == lt[i]);
     CHECK(gt[i].velocity_enu.x() == 2.0);  // the frame's own row, not a neighbour
-    CHECK(gt[i].T_enu_sensor.Translation().x() == double(lt[i] % 1000000));
+    CHECK(gt[i].T_enu_sensor.Translation().x() == 1e-6 * double(lt[i] % 1000000));
   }
   const auto rgt = s.GroundTruth(Sensor::kRadar);
   REQUIRE(rgt.size() == 2);

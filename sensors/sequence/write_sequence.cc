@@ -5,6 +5,8 @@
 #include <string>
 #include <system_error>
 
+#include "core/base/atomic_file.h"
+#include "core/base/stale_work_folders.h"
 #include "sensors/boreas/calib_file.h"
 #include "sensors/boreas/lidar_bin.h"
 #include "sensors/boreas/pose_csv.h"
@@ -92,16 +94,24 @@ Status WriteSequence(const Sequence& seq, const fs::path& out_dir, const WritePr
   if (ec) return Error{parent.string() + ": cannot create folder: " + ec.message()};
   const fs::path stage =
       parent / ("." + name.string() + ".partial." + std::to_string(static_cast<long>(::getpid())));
+  // Leftovers of writes killed mid-way: by a process with our pid, then by dead ones.
   fs::remove_all(stage, ec);
+  RemoveStaleWorkFolders(parent, "partial");
   fs::create_directories(stage, ec);
   if (ec) return Error{stage.string() + ": cannot create staging folder: " + ec.message()};
 
   Status s = WriteInto(seq, stage, final_dir, progress);
+  // Every file was fsynced as written; the folder names reach the disk before the rename.
+  for (const char* sub : {"", "calib", "applanix", "lidar", "radar"}) {
+    if (!s.ok() || !fs::exists(stage / sub, ec)) continue;
+    s = SyncFolder(stage / sub);
+  }
   if (s.ok()) {
     fs::remove(final_dir, ec);  // an empty folder, if any
     ec.clear();
     fs::rename(stage, final_dir, ec);
     if (ec) s = Error{final_dir.string() + ": cannot move the finished sequence into place: " + ec.message()};
+    if (s.ok()) s = SyncFolder(parent.empty() ? fs::path(".") : parent);
   }
   if (!s.ok()) {
     std::error_code ignored;

@@ -1,9 +1,12 @@
 #include "sensors/sequence/write_sequence.h"
 
 #include <doctest/doctest.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <cstring>
 #include <random>
 
@@ -154,6 +157,25 @@ TEST_CASE("an in-memory sequence written then read back is equal") {
   const Status again = WriteSequence(seq, out);
   REQUIRE_FALSE(again.ok());
   CHECK(Contains(again.error().message, "already exists and is not empty"));
+}
+
+// The id of a process that has exited and been reaped.
+long DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+
+TEST_CASE("the next write removes the partial folders of killed writes") {
+  const fs::path root = TempDir("write_stale_partial");
+  const fs::path stale = root / (".seq.partial." + std::to_string(DeadPid()));
+  fs::create_directories(stale / "lidar");
+  std::ofstream(stale / "lidar" / "1.bin") << "half a scan";
+  REQUIRE(WriteSequence(MakeSequence(), root / "other").ok());
+  CHECK_FALSE(fs::exists(stale));
+  CHECK(fs::is_directory(root / "other" / "lidar"));
 }
 
 TEST_CASE("a failing frame leaves nothing behind") {

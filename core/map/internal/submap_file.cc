@@ -1,11 +1,26 @@
 #include "core/map/internal/submap_file.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
 
 namespace whiteout::map::internal {
 namespace {
+
+// A submap is local to its vertex (sensor range: 300 m lidar, 200 m radar), normals are
+// unit or zero, planarity scores lie in [0, 1], and points are at most an hour older than
+// the vertex (a long stop); beyond that the bytes are corrupt, not a map. Null when fine.
+const char* PointProblem(const float f[9]) {
+  const float reach = std::max({std::abs(f[0]), std::abs(f[1]), std::abs(f[2])});
+  const float normal = std::sqrt(f[3] * f[3] + f[4] * f[4] + f[5] * f[5]);
+  if (reach > 1e4f) return "position beyond 1e4 m";
+  if (normal > 1.01f) return "normal longer than 1";
+  if (!(f[6] >= 0.0f && f[6] <= 1.0f)) return "score outside [0, 1]";
+  if (!(f[7] >= 0.0f && f[7] <= 1e4f)) return "intensity outside [0, 1e4]";
+  if (!(std::abs(f[8]) <= 3600.0f)) return "time offset beyond an hour";
+  return nullptr;
+}
 
 // Explicit little-endian byte order, whatever the host's.
 template <typename U>
@@ -42,6 +57,9 @@ Result<std::string> EncodeSubmap(const cloud::PointCloud& submap) {
         return Error{"point " + std::to_string(i) + " has a non-finite field"};
       }
       PutLe<uint32_t>(std::bit_cast<uint32_t>(f), &out);
+    }
+    if (const char* bad = PointProblem(fields)) {
+      return Error{"point " + std::to_string(i) + ": " + bad};
     }
   }
   return out;
@@ -89,6 +107,8 @@ Result<cloud::PointCloud> DecodeSubmap(std::string_view bytes, const std::string
                      " is not finite"};
       }
     }
+    const char* bad = PointProblem(f);
+    if (bad) return Error{file + ": point " + std::to_string(i) + ": " + bad};
     cloud::CloudPoint& q = cloud.points[i];
     q.position = Eigen::Vector3f(f[0], f[1], f[2]);
     q.normal = Eigen::Vector3f(f[3], f[4], f[5]);
