@@ -1,6 +1,7 @@
 #include "core/map/map_io.h"
 
 #include <doctest/doctest.h>
+#include <cstring>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -303,6 +304,20 @@ TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
   e = LoadError(d);
   CHECK(Contains(e, "4.bin"));
   CHECK(Contains(e, "point 2 field 1 is not finite"));
+
+  // A corrupt float that is still finite: a point 1e30 m from its vertex.
+  d = fresh("far_point");
+  {
+    std::string s = ReadText(d / "submaps" / "4.bin");
+    const float far = 1e30f;
+    std::memcpy(&s[32 + 36 * 2], &far, 4);
+    WriteText(d / "submaps" / "4.bin", s);
+  }
+  CHECK(Contains(LoadError(d), "4.bin: point 2: position beyond 1e4 m"));
+
+  d = fresh("far_edge");
+  EditToken(d / "graph.txt", "edge 0 1 temporal", 4 + 3, "1e300");  // T(0, 3)
+  CHECK(Contains(LoadError(d), "edge translation beyond 1e4 m"));
 
   d = fresh("count_mismatch");
   Edit(d / "graph.txt", "\nvertex 1 0 1606417231000000 60\n", "\nvertex 1 0 1606417231000000 61\n");

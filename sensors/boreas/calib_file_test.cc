@@ -106,6 +106,8 @@ TEST_CASE("bad 4x4 files name the file and the problem") {
   check("bottom.txt", "1 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 1 1\n", "bottom row is not 0 0 0 1");
   check("scaled.txt", "2 0 0 0\n0 1 0 0\n0 0 1 0\n0 0 0 1\n", "not a rotation");
   check("mirror.txt", "1 0 0 0\n0 1 0 0\n0 0 -1 0\n0 0 0 1\n", "not a rotation");
+  check("far.txt", "1 0 0 1e308\n0 1 0 0\n0 0 1 0\n0 0 0 1\n",
+        "beyond the 100 m between two sensors on one vehicle");
 }
 
 }  // namespace

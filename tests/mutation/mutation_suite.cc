@@ -9,6 +9,9 @@
 #include <sstream>
 #include <thread>
 
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "core/base/atomic_file.h"
 #include "tests/mutation/mutate.h"
 
@@ -69,6 +72,40 @@ class HangWatchdog {
   std::thread thread_;
 };
 
+// A PNG's CRC and zlib stream reject almost every byte-level change, so half of the radar
+// mutations edit the decoded image and re-encode it: pixels (often in the Boreas metadata
+// columns: azimuth time, encoder, valid flag) or a dropped azimuth row.
+bool IsPng(FileKind k) { return k == FileKind::kRadarPng || k == FileKind::kRadiatePng; }
+
+Mutation MutatePixels(const std::string& png, std::mt19937_64& rng) {
+  Mutation m{png, "no change"};
+  cv::Mat img = cv::imdecode(cv::Mat(1, static_cast<int>(png.size()), CV_8UC1,
+                                     const_cast<char*>(png.data())),
+                             cv::IMREAD_UNCHANGED);
+  if (img.empty() || img.rows < 2) return m;
+  auto pick = [&](int n) { return std::uniform_int_distribution<int>(0, n - 1)(rng); };
+  if (pick(4) == 0) {
+    const int r = pick(img.rows);
+    cv::Mat out;
+    if (r > 0) out.push_back(img.rowRange(0, r));
+    if (r + 1 < img.rows) out.push_back(img.rowRange(r + 1, img.rows));
+    img = out;
+    m.description = "decoded image: dropped row " + std::to_string(r);
+  } else {
+    const int n = 1 + pick(8);
+    const bool meta = pick(2) == 0;
+    m.description = "decoded image: set " + std::to_string(n) + " pixels";
+    for (int i = 0; i < n; ++i) {
+      const int r = pick(img.rows), c = meta ? pick(std::min(11, img.cols)) : pick(img.cols);
+      img.at<uint8_t>(r, c) = static_cast<uint8_t>(pick(256));
+      m.description += " (" + std::to_string(r) + "," + std::to_string(c) + ")";
+    }
+  }
+  std::vector<uint8_t> buf;
+  if (cv::imencode(".png", img, buf)) m.bytes.assign(buf.begin(), buf.end());
+  return m;
+}
+
 }  // namespace
 
 Result<std::map<FileKind, KindTally>> RunMutationSuite(const fs::path& work_dir,
@@ -87,7 +124,8 @@ Result<std::map<FileKind, KindTally>> RunMutationSuite(const fs::path& work_dir,
       return Error{file.path.string() + ": the valid corpus file is not accepted: " + clean.detail};
     std::mt19937_64 rng(options.seed * 1000003u + static_cast<uint64_t>(file.kind));
     for (int i = 0; i < options.mutations_per_kind; ++i) {
-      const Mutation m = Mutate(*original, IsText(file.kind), rng);
+      const Mutation m = IsPng(file.kind) && i % 2 == 1 ? MutatePixels(*original, rng)
+                                                        : Mutate(*original, IsText(file.kind), rng);
       if (Status s = WriteFileDurably(file.path, m.bytes); !s) return s.error();
       watchdog.Start(std::string(KindName(file.kind)) + " " + file.path.string() + " (" +
                      m.description + ")");
