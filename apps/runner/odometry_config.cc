@@ -4,6 +4,8 @@
 
 #include "apps/runner/config_binders.h"
 #include "apps/runner/config_yaml.h"
+#include "sensors/lidar/lidar_preprocess.h"
+#include "sensors/radar/radar_detect.h"
 
 namespace whiteout::runner {
 
@@ -43,6 +45,16 @@ bool ParseLossName(const std::string& name, estimation::LossKind* kind) {
   return false;
 }
 
+Status ValidateOdometryRunConfig(const OdometryRunConfig& c) {
+  if (Status odometry = pipeline::ValidateOdometryConfig(c.odometry); !odometry.ok())
+    return odometry.error();
+  // The sensor's preprocessing too, so a bad value is reported at load time with the file.
+  const Status pre = c.sensor == sensors::Sensor::kLidar ? lidar::ValidateConfig(c.lidar)
+                                                         : radar::ValidateConfig(c.radar);
+  if (!pre.ok()) return pre.error();
+  return Ok{};
+}
+
 namespace {
 auto Binder = [](auto& v, auto& config) { BindFields(v, config); };
 }  // namespace
@@ -65,7 +77,7 @@ Result<OdometryRunConfig> LoadOdometryConfig(sensors::Sensor sensor,
     const Status s = doc->Finish();
     if (!s.ok()) return s.error();
   }
-  const Status valid = pipeline::ValidateOdometryConfig(c.odometry);
+  const Status valid = ValidateOdometryRunConfig(c);
   if (!valid.ok())
     return Error{(yaml ? yaml->string() + ": " : std::string()) + valid.error().message};
   return c;

@@ -26,6 +26,9 @@ struct OdometryRunConfig {
   static OdometryRunConfig For(sensors::Sensor sensor);
 };
 
+// The odometry's and the sensor preprocessing's checks; errors name the field.
+Status ValidateOdometryRunConfig(const OdometryRunConfig& config);
+
 // The sensor's defaults, overridden by the YAML file's sections `lidar_preprocess`,
 // `radar_detect`, `ct_icp`, `map` and `odometry` when a path is given.
 Result<OdometryRunConfig> LoadOdometryConfig(sensors::Sensor sensor,

@@ -27,7 +27,7 @@ Result<RepeatRunConfig> LoadRepeatConfig(sensors::Sensor live, const std::string
     if (Status s = doc->Finish(); !s.ok()) return s.error();
   }
   const std::string where = yaml ? yaml->string() + ": " : std::string();
-  if (Status valid = pipeline::ValidateOdometryConfig(c->odometry.odometry); !valid.ok())
+  if (Status valid = ValidateOdometryRunConfig(c->odometry); !valid.ok())
     return Error{where + valid.error().message};
   if (Status valid = pipeline::ValidateLocalizationConfig(c->localization); !valid.ok())
     return Error{where + valid.error().message};

@@ -1,6 +1,9 @@
 #include "core/map/map_io.h"
 
 #include <doctest/doctest.h>
+#include <cstring>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -302,6 +305,20 @@ TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
   CHECK(Contains(e, "4.bin"));
   CHECK(Contains(e, "point 2 field 1 is not finite"));
 
+  // A corrupt float that is still finite: a point 1e30 m from its vertex.
+  d = fresh("far_point");
+  {
+    std::string s = ReadText(d / "submaps" / "4.bin");
+    const float far = 1e30f;
+    std::memcpy(&s[32 + 36 * 2], &far, 4);
+    WriteText(d / "submaps" / "4.bin", s);
+  }
+  CHECK(Contains(LoadError(d), "4.bin: point 2: position beyond 1e4 m"));
+
+  d = fresh("far_edge");
+  EditToken(d / "graph.txt", "edge 0 1 temporal", 4 + 3, "1e300");  // T(0, 3)
+  CHECK(Contains(LoadError(d), "edge translation beyond 1e4 m"));
+
   d = fresh("count_mismatch");
   Edit(d / "graph.txt", "\nvertex 1 0 1606417231000000 60\n", "\nvertex 1 0 1606417231000000 61\n");
   e = LoadError(d);
@@ -365,6 +382,30 @@ TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
   d = fresh("short_edge");
   Edit(d / "graph.txt", "\nedge 0 1 temporal ", "\nedge 0 1 temporal 1 ");
   CHECK(Contains(LoadError(d), "'edge' line has 53 fields, expected 52"));
+}
+
+// The id of a process that has exited and been reaped.
+long DeadPid() {
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  int status = 0;
+  waitpid(child, &status, 0);
+  return static_cast<long>(child);
+}
+
+TEST_CASE("The next save removes the staging folders of killed saves, not of running ones") {
+  const fs::path root = FreshTestDir("map_stale_staging");
+  const std::string dead = std::to_string(DeadPid());
+  const std::string live = std::to_string(static_cast<long>(getppid()));
+  fs::create_directories(root / (".map.staging." + dead) / "submaps");
+  WriteText(root / (".map.staging." + dead) / "submaps" / "0.bin", "half");
+  fs::create_directories(root / (".other.old." + dead));
+  fs::create_directories(root / (".map.staging." + live));
+  REQUIRE(SaveMap(MakeGraph(3), root / "map").ok());
+  std::vector<std::string> names;
+  for (const auto& entry : fs::directory_iterator(root)) names.push_back(entry.path().filename());
+  std::sort(names.begin(), names.end());
+  CHECK(names == std::vector<std::string>{".map.staging." + live, "map"});
 }
 
 TEST_CASE("A failed save leaves no partial map and keeps the existing map intact") {
