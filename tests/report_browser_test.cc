@@ -121,6 +121,7 @@ Folder BuildResultsFolder(const std::string& name) {
   std::vector<size_t> vertex_frames;
   for (size_t i = 0; i < teach.size(); i += 10) {
     cloud::PointCloud submap;
+    submap.stamp_us = teach[i].t_us;  // points taken at the vertex's own time
     for (int k = 0; k < 400; ++k) {
       cloud::CloudPoint p;
       p.position = Eigen::Vector3f(-20.0f + 0.1f * k, (k % 2 ? 8.0f : -8.0f), 0.5f);
@@ -138,7 +139,8 @@ Folder BuildResultsFolder(const std::string& name) {
     }
     vertex_frames.push_back(i);
   }
-  REQUIRE(map::SaveMap(graph, f.root / "maps" / "lidar").ok());
+  const Status saved = map::SaveMap(graph, f.root / "maps" / "lidar");
+  REQUIRE_MESSAGE(saved.ok(), saved.error().message);
 
   // Localization: each repeat frame against the nearest vertex, with noise; frames 100..129
   // are lost (no estimate), as a drive through a blockage would be.
@@ -165,8 +167,10 @@ Folder BuildResultsFolder(const std::string& name) {
   f.scan_stamp_us = estimates[estimates.size() / 2].t_test_us;
   boreas::LidarScan scan;
   scan.stamp_us = f.scan_stamp_us;
+  // Two walls, the points timed across the 0.1 s sweep as a spinning lidar takes them.
   for (int k = 0; k < 300; ++k)
-    scan.points.push_back({-15.0f + 0.1f * k, k % 2 ? 8.0f : -8.0f, 0.5f, 10.0f, 0.0f, 0.0f});
+    scan.points.push_back({-15.0f + 0.1f * k, k % 2 ? 8.0f : -8.0f, 0.5f, 10.0f, 0.0f,
+                           -0.05f + 0.1f * static_cast<float>(k) / 299.0f});
   REQUIRE(boreas::WriteLidarBin(scan, sim / kRepeat / "lidar").ok());
   return f;
 }

@@ -163,6 +163,14 @@ double WeakestHorizontalSigma(const Matrix6d& info, bool planar) {
   return lmin > 0.0 ? 1.0 / std::sqrt(lmin) : std::numeric_limits<double>::infinity();
 }
 
+// The pose with zero height, roll and pitch, keeping x, y and the heading.
+SE3 OnVertexGroundPlane(const SE3& T_mr) {
+  const Eigen::Matrix3d C = T_mr.Rotation().Matrix();
+  const double yaw = std::atan2(C(1, 0), C(0, 0));
+  const Eigen::Vector3d t = T_mr.Translation();
+  return SE3(geometry::SO3::RotZ(yaw), Eigen::Vector3d(t.x(), t.y(), 0.0));
+}
+
 // Upright structure: a normal within 30 deg of horizontal (|n_z| < sin 30 deg).
 constexpr float kMaxStructureNormalZ = 0.5f;
 
@@ -245,7 +253,15 @@ Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId 
   out.vertex = m;
   out.vertex_stamp_us = map_->vertex(m).timestamp_us;
   out.T_rm = T_rm_check;
-  const map::UncertainTransform T_mr_check = map::Invert(T_rm_check);
+  map::UncertainTransform T_mr_check = map::Invert(T_rm_check);
+  // Radar-to-lidar: a planar radar observes neither height, roll nor pitch, and its planar
+  // odometry holds them while the 3D lidar map's edges follow the road's grade, so the
+  // prior's height above the vertex drifts with every grade change (3.0 m vertical RMSE on
+  // the demo's 300 m repeat), and the lidar submap is cut along a plane that misses the
+  // facades: the radar then matches too little and the repeat stays lost. The robot drives on
+  // the road its closest vertex was taught on: put it on that vertex's ground plane
+  // (height, roll and pitch zero in the vertex frame; yaw and x, y from the prior).
+  if (flatten_) T_mr_check.T = OnVertexGroundPlane(T_mr_check.T);
   // Radar-to-lidar: the lidar submap cut along the live radar's plane as the prior puts it
   // in the vertex frame (on a grade the vertex's own radar plane is metres off).
   std::unique_ptr<cloud::VoxelHashMap> flat_grid;

@@ -64,7 +64,6 @@ cc_library(
         "//sensors/boreas:radar_png",
         "//sensors/model:sensors_yaml",
         "//sensors/sequence/internal:match_poses",
-        "//core/base:atomic_file",
     ],
 )
 

@@ -97,8 +97,8 @@ std::string CalibPlausible(const geometry::SE3& T) {
   return {};
 }
 
-std::string ConfigPlausible(const runner::OdometryConfig& c) {
-  if (Status s = runner::ValidateOdometryConfig(c); !s.ok()) return "accepted but invalid: " + s.error().message;
+std::string ConfigPlausible(const runner::OdometryRunConfig& c) {
+  if (Status s = runner::ValidateOdometryRunConfig(c); !s.ok()) return "accepted but invalid: " + s.error().message;
   return {};
 }
 
