@@ -36,7 +36,11 @@ cc_library(
 cc_test(
     name = "stale_work_folders_test",
     srcs = ["stale_work_folders_test.cc"],
-    deps = [":stale_work_folders", "//third_party:doctest_main"],
+    deps = [
+        ":stale_work_folders",
+        "//tests/support:dead_process",
+        "//third_party:doctest_main",
+    ],
 )
 
 # Wall and CPU timing of repeated runs, for the benchmarks.

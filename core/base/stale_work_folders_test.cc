@@ -1,11 +1,12 @@
 #include "core/base/stale_work_folders.h"
 
 #include <doctest/doctest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
+
+#include "tests/support/dead_process.h"
 
 namespace whiteout {
 namespace {
@@ -20,18 +21,9 @@ fs::path FreshDir(const char* name) {
   return d;
 }
 
-// The id of a process that has exited and been reaped.
-long DeadPid() {
-  const pid_t child = fork();
-  if (child == 0) _exit(0);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return static_cast<long>(child);
-}
-
 TEST_CASE("work folders of dead processes are removed; live ones and look-alikes stay") {
   const fs::path dir = FreshDir("stale");
-  const long dead = DeadPid();
+  const long dead = testing::DeadProcessId();
   REQUIRE_FALSE(ProcessIsAlive(dead));
   const long live = static_cast<long>(getppid());
   REQUIRE(ProcessIsAlive(live));

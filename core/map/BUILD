@@ -42,6 +42,7 @@ cc_library(
         ":map",
         "//core/map/internal",
         "//core/map/internal:test_chain",
+        "//tests/support:dead_process",
         "//tests/support:test_dir",
         "//third_party:doctest_main",
     ],

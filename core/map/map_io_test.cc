@@ -2,8 +2,6 @@
 
 #include <doctest/doctest.h>
 #include <cstring>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,6 +14,8 @@
 #include "core/map/internal/test_chain.h"
 #include "core/map/submap.h"
 #include "tests/support/test_dir.h"
+
+#include "tests/support/dead_process.h"
 
 namespace whiteout::map {
 namespace {
@@ -384,18 +384,9 @@ TEST_CASE("LoadMap names the file and the problem for each kind of bad input") {
   CHECK(Contains(LoadError(d), "'edge' line has 53 fields, expected 52"));
 }
 
-// The id of a process that has exited and been reaped.
-long DeadPid() {
-  const pid_t child = fork();
-  if (child == 0) _exit(0);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return static_cast<long>(child);
-}
-
 TEST_CASE("The next save removes the staging folders of killed saves, not of running ones") {
   const fs::path root = FreshTestDir("map_stale_staging");
-  const std::string dead = std::to_string(DeadPid());
+  const std::string dead = std::to_string(testing::DeadProcessId());
   const std::string live = std::to_string(static_cast<long>(getppid()));
   fs::create_directories(root / (".map.staging." + dead) / "submaps");
   WriteText(root / (".map.staging." + dead) / "submaps" / "0.bin", "half");

@@ -72,11 +72,12 @@ cc_test(
     size = "small",
     srcs = ["write_sequence_test.cc"],
     deps = [
-        "//tests/support:test_dir",
         ":boreas_folder",
         ":write_sequence",
         "//sensors/boreas:pose_csv",
+        "//tests/support:dead_process",
         "//tests/support:shared_data",
+        "//tests/support:test_dir",
         "//third_party:doctest_main",
     ],
 )

@@ -1,8 +1,6 @@
 #include "sensors/sequence/write_sequence.h"
 
 #include <doctest/doctest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -14,6 +12,8 @@
 #include "sensors/sequence/boreas_folder.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/test_dir.h"
+
+#include "tests/support/dead_process.h"
 
 namespace whiteout::sensors {
 namespace {
@@ -162,18 +162,9 @@ TEST_CASE("an in-memory sequence written then read back is equal") {
   CHECK(Contains(again.error().message, "already exists and is not empty"));
 }
 
-// The id of a process that has exited and been reaped.
-long DeadPid() {
-  const pid_t child = fork();
-  if (child == 0) _exit(0);
-  int status = 0;
-  waitpid(child, &status, 0);
-  return static_cast<long>(child);
-}
-
 TEST_CASE("the next write removes the partial folders of killed writes") {
   const fs::path root = TempDir("write_stale_partial");
-  const fs::path stale = root / (".seq.partial." + std::to_string(DeadPid()));
+  const fs::path stale = root / (".seq.partial." + std::to_string(testing::DeadProcessId()));
   fs::create_directories(stale / "lidar");
   std::ofstream(stale / "lidar" / "1.bin") << "half a scan";
   REQUIRE(WriteSequence(MakeSequence(), root / "other").ok());

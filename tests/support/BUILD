@@ -18,3 +18,11 @@ cc_library(
     srcs = ["test_dir.cc"],
     hdrs = ["test_dir.h"],
 )
+
+# The id of a process that has exited, for tests of stale work-folder cleanup.
+cc_library(
+    name = "dead_process",
+    testonly = True,
+    srcs = ["dead_process.cc"],
+    hdrs = ["dead_process.h"],
+)
