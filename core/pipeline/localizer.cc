@@ -351,7 +351,7 @@ Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId 
   out.T_rm = map::Invert(T_mr);
   // T_s1_s2 = T_s1_r T_mr T_r_s2 with exact extrinsics. A planar localization says nothing
   // of height, roll and pitch: there its covariance is loose (1 m, 1 rad), not ICP's
-  // locked-dimension placeholder, which would claim them known to 1 mm.
+  // 1e-6 variance on the dimensions it locks, which would claim them known to 1 mm.
   map::UncertainTransform T_mr_reported = T_mr;
   if (lc.icp.planar_motion)
     for (int d : {2, 3, 4}) {
