@@ -90,6 +90,7 @@ int RunRepeatCommand(int argc, char** argv) {
   for (const pipeline::Localization& l : result->localizations)
     if (!l.localized()) ++not_localized[pipeline::LocalizationStatusName(l.status)];
   for (const auto& [status, n] : not_localized) summary += fmt::format("; {} {}", n, status);
+  summary += "\n" + result->lost.Describe();
   if (result->estimates.empty()) {
     fmt::print(stderr, "{}\nrepeat: no frame of {} localized against {}; nothing written\n",
                summary, (*seq)->Name(), *args->Get("map"));

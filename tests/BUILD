@@ -88,6 +88,7 @@ cc_test(
         "//eval:localization_metric",
         "//sim/route",
         "//sim/sequence",
+        "//tests/support:map_with_detour",
         "//tests/support:shared_data",
         "//tests/support:silent_sequence",
         "//third_party:doctest_main",

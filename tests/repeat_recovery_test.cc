@@ -2,7 +2,8 @@
 // repeat 2021-09-02 along it): the live radar falls silent for 30 s mid-route. No estimate
 // reported as localized may be more than 1 m or 2 deg from the truth, and localization must
 // resume within 5 s of the sensor coming back. The same for a drive that starts 30 m from
-// where the prior says.
+// where the prior says, and for a repeat that leaves the taught route for over 200 m (the
+// map's vertices along 220 m of the drive are cut out: tests/support/map_with_detour.h).
 #include <doctest/doctest.h>
 #include <fmt/core.h>
 
@@ -17,6 +18,7 @@
 #include "eval/localization_metric.h"
 #include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
+#include "tests/support/map_with_detour.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/silent_sequence.h"
 
@@ -159,6 +161,43 @@ TEST_CASE("radar-to-radar: the drive starts 30 m from where the prior says") {
   REQUIRE(o.first_after_us >= 0);
   CHECK(o.first_after_us - live->FrameTimes(Sensor::kRadar).front() <= 5'000'000);
   CHECK(o.localized_after >= 0.95 * o.frames_after);
+}
+
+TEST_CASE("radar-to-radar: the repeat leaves the taught route for 220 m and rejoins it") {
+  const Fixture& f = Taught();
+  auto detour = testing::MapWithDetour(f.map, 120.0, 340.0);
+  REQUIRE_MESSAGE(detour.ok(), detour.error().message);
+  REQUIRE(detour->gap_m >= 200.0);
+  const auto live = RepeatDrive(f, 0.0);
+  // The route is back when the live radar passes within 5 m of the first vertex after the
+  // gap (vertex frames are robot frames: the truth of the teach radar at its stamp).
+  const auto teach_truth = f.teach->GroundTruth(Sensor::kRadar);
+  const int64_t rejoin_vertex_us = detour->graph.vertex(detour->first_after).timestamp_us;
+  Eigen::Vector3d rejoin_enu = Eigen::Vector3d::Constant(1e9);
+  for (const auto& p : teach_truth)
+    if (p.t_us == rejoin_vertex_us) rejoin_enu = p.T_enu_sensor.Translation();
+  REQUIRE(rejoin_enu.x() < 1e8);
+  int64_t back_us = -1;
+  for (const auto& p : live->GroundTruth(Sensor::kRadar))
+    if (back_us < 0 && (p.T_enu_sensor.Translation() - rejoin_enu).head<2>().norm() < 5.0)
+      back_us = p.t_us;
+  REQUIRE(back_us > 0);
+  auto config = runner::RepeatRunConfig::For(Sensor::kRadar, "radar");
+  REQUIRE(config.ok());
+  auto result = runner::RunRepeat(*live, detour->graph, *config);
+  REQUIRE_MESSAGE(result.ok(), result.error().message);
+  fmt::print("detour: {:.0f} m of the route without a vertex; {}\n", detour->gap_m,
+             result->lost.Describe());
+  const Outcome o = Check(f, *live, *result, back_us, "radar, 220 m off the taught route");
+  // Off the route the repeat must say it is lost: no vertex near, not localized.
+  size_t no_vertex_near = 0;
+  for (const auto& l : result->localizations)
+    no_vertex_near += l.status == pipeline::LocalizationStatus::kNoVertexNear;
+  CHECK(no_vertex_near > 0);
+  CHECK(o.wrong == 0);
+  REQUIRE(o.first_after_us >= 0);
+  CHECK(o.first_after_us - back_us <= 5'000'000);
+  CHECK(o.localized_after >= 0.9 * o.frames_after);
 }
 
 }  // namespace

@@ -83,6 +83,20 @@ cc_library(
 )
 
 # Repeat over a sequence: frames preprocessed and pushed into core/pipeline's Repeat.
+# The stretches of a repeat in which it was lost, and how long each lasted.
+cc_library(
+    name = "lost_stretches",
+    srcs = ["lost_stretches.cc"],
+    hdrs = ["lost_stretches.h"],
+    deps = ["@fmt"],
+)
+
+cc_test(
+    name = "lost_stretches_test",
+    srcs = ["lost_stretches_test.cc"],
+    deps = [":lost_stretches", "//third_party:doctest_main"],
+)
+
 cc_library(
     name = "repeat_runner",
     srcs = [
@@ -95,6 +109,7 @@ cc_library(
     ],
     deps = [
         ":config_yaml",
+        ":lost_stretches",
         ":odometry_runner",
         "//core/map",
         "//core/pipeline",

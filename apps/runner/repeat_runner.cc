@@ -49,6 +49,13 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
   out.num_frames = *end;
   out.num_localized = repeat->num_localized();
   out.seconds_localization = repeat->localization_seconds();
+  std::vector<bool> localized;
+  std::vector<int64_t> stamps_us;
+  for (size_t i = 0; i < out.localizations.size(); ++i) {
+    localized.push_back(out.localizations[i].localized());
+    stamps_us.push_back(out.odometry.frames[i].stamp_us);
+  }
+  out.lost = FindLostStretches(localized, stamps_us);
   Summarize(repeat->odometry(), features, &out.odometry);
   if (config.add_run) {
     out.run_vertices = repeat->num_run_vertices();

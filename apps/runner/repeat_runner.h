@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/runner/lost_stretches.h"
 #include "apps/runner/odometry_config.h"
 #include "apps/runner/odometry_runner.h"
 #include "apps/runner/repeat_config.h"
@@ -26,6 +27,7 @@ struct RepeatResult {
   size_t num_frames = 0, num_localized = 0;
   OdometryRun odometry;
   double seconds_localization = 0.0;
+  LostStretchSummary lost;  // time to the first localization and the stretches lost after
   // With RepeatRunConfig::add_run: the map with this drive's run, or why it was not grown.
   std::optional<map::PoseGraph> grown_map;
   std::string not_grown_reason;

@@ -35,3 +35,12 @@ cc_library(
     hdrs = ["silent_sequence.h"],
     deps = ["//sensors/sequence"],
 )
+
+# A taught map with a stretch of its route cut out (a repeat that leaves the route).
+cc_library(
+    name = "map_with_detour",
+    testonly = True,
+    srcs = ["map_with_detour.cc"],
+    hdrs = ["map_with_detour.h"],
+    deps = ["//core/map"],
+)
