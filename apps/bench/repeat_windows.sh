@@ -9,8 +9,10 @@
 #   apps/bench/repeat_windows.sh OUT [START_M:LENGTH_M ...]   (default 1000:300 1000:1000 3000:1000)
 #
 # A sequence already simulated under OUT is reused. The sensor frames of a sequence are
-# deleted once its maps or repeats are done (a 1 km window is ~30 GB of frames); the poses
-# and calibration stay, so the scores can be recomputed. WHITEOUT_KEEP_FRAMES=1 keeps them.
+# deleted once its maps or repeats are done (a 1 km window is ~40 GB of frames); the poses
+# and calibration stay, so the scores can be recomputed. WHITEOUT_KEEP_FRAMES=1 keeps them
+# all, WHITEOUT_KEEP_FRAMES=repeat the repeat drives' (to localize them again: delete the
+# window's loc/ results and rerun).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 W="${WHITEOUT_BIN:-$ROOT/whiteout}"
@@ -27,6 +29,8 @@ log() { echo "$(date -u +%H:%M:%S) $*" | tee -a "$LOG"; }
 
 drop_frames() {  # the sensor frames of a sequence, once nothing reads them any more
   [[ "${WHITEOUT_KEEP_FRAMES:-0}" == 1 ]] && return 0
+  [[ "${WHITEOUT_KEEP_FRAMES:-0}" == repeat && "$(basename "$1")" == "$(basename "$REPEAT")" ]] &&
+    return 0
   rm -rf "$1/lidar" "$1/radar"
 }
 
