@@ -1,7 +1,14 @@
 #!/usr/bin/env bash
 # ./whiteout bench: runs every benchmark binary and prints its figures.
+# ./whiteout bench repeat-windows OUT [START_M:LENGTH_M ...]: the repeat table of the three
+# pipelines in clear weather and the snowstorm (hours; apps/bench/repeat_windows.sh).
 set -uo pipefail
 cd "$(dirname "$0")/.."
+if [[ "${1:-}" == repeat-windows ]]; then
+  shift
+  bazel build -c opt //apps:whiteout || exit 1
+  WHITEOUT_BIN="$PWD/bazel-bin/apps/whiteout" exec apps/bench/repeat_windows.sh "$@"
+fi
 targets=$(bazel query 'attr(tags, "whiteout_bench", kind(cc_binary, //...))' 2>/dev/null)
 if [[ -z "$targets" ]]; then
   echo "whiteout bench: no benchmarks are built yet." >&2
