@@ -39,7 +39,7 @@ drop_frames() {  # the sensor frames of a sequence, once nothing reads them any 
 sim() {
   local dir="$1" route="$2"; shift 2
   local name; name="$(basename "$route")"
-  if [[ -f "$dir/$name/applanix/gps_post_process.csv" ]]; then
+  if [[ -f "$dir/$name/applanix/lidar_poses.csv" ]]; then
     log "reuse $dir/$name"
   else
     log "sim $name -> $dir ($*)"
