@@ -63,6 +63,10 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   c.icp.convergence = {0.001, 0.01, 5};  // as radar odometry: Cauchy steps shrink early
   c.map_voxel_size_m = 2.0;
   c.initial_gates = {5.0, 5.0};
+  // Within the 2 m gates nearly every radar target pairs with something wherever the search
+  // converged (98 % at starts 0.25 m and 1.08 m off on a 40 m repeat, which then kept the
+  // second for the whole drive); within the Cauchy loss's 0.5 m, 47 % against 40 %.
+  c.search_score_gate_m = 0.5;
   return c;
 }
 
@@ -74,6 +78,7 @@ LocalizationConfig LocalizationConfig::RadarToLidar() {
   c.initial_gates = {5.0, 2.0};
   c.min_matched_fraction = 0.2;  // the radar sees past and beyond what the lidar mapped
   c.search_max_weakest_sigma_m = 0.3;  // 1.5 x its 0.20 m on the 150 m repeat
+  c.search_score_gate_m = 0.0;  // its matched fraction already discriminates (1 m planar gate)
   return c;
 }
 
@@ -96,6 +101,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
                  "search_vertices_per_scan must be >= 0"};
   if (!(c.chain_min_matched_fraction >= 0.0 && c.chain_min_matched_fraction <= 1.0))
     return Error{"localization.chain_min_matched_fraction must lie in [0, 1]"};
+  if (!(c.search_score_gate_m >= 0.0) || !std::isfinite(c.search_score_gate_m))
+    return Error{"localization.search_score_gate_m must be >= 0 (0: the ICP's matched fraction)"};
   if (!(c.ambiguity_distance_m > 0.0) || !(c.ambiguity_margin >= 0.0 && c.ambiguity_margin <= 1.0))
     return Error{"localization.ambiguity_distance_m must be positive and ambiguity_margin lie "
                  "in [0, 1]"};
@@ -337,6 +344,16 @@ Localization Localizer::Localize(const cloud::PointCloud& scan_r, map::VertexId 
   return out;
 }
 
+double Localizer::SearchScore(const estimation::IcpResult& solved,
+                              const cloud::VoxelHashMap& grid) const {
+  const double gate_m = config_.search_score_gate_m;
+  if (!(gate_m > 0.0)) return solved.matched_fraction;
+  size_t near = 0;
+  for (const Eigen::Vector3d& q : source_)
+    near += grid.Nearest((solved.T_ts * q).cast<float>(), static_cast<float>(gate_m)).point != nullptr;
+  return source_.empty() ? 0.0 : static_cast<double>(near) / static_cast<double>(source_.size());
+}
+
 Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
                               const map::UncertainTransform& T_rm_check, bool search,
                               int search_offsets) {
@@ -392,17 +409,19 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
       if (!wide.ok()) continue;
       auto fine = estimation::RunIcp(lc.icp, source_, regular, wide->T_ts, &pose_prior);
       if (!fine.ok()) continue;
-      converged.emplace_back(fine->T_ts.Translation().head<2>(), fine->matched_fraction);
-      if (!solved.ok() || fine->matched_fraction > solved->matched_fraction)
+      const double score = SearchScore(*fine, regular);
+      converged.emplace_back(fine->T_ts.Translation().head<2>(), score);
+      if (!solved.ok() || score > out.search_score) {
         solved = std::move(fine);
+        out.search_score = score;
+      }
     }
     if (solved.ok()) {
       const Eigen::Vector2d at = solved->T_ts.Translation().head<2>();
-      for (const auto& [position, matched] : converged) {
+      for (const auto& [position, score] : converged) {
         const double d = (position - at).norm();
-        if (d > lc.ambiguity_distance_m &&
-            !(matched <= out.rival_matched_fraction)) {
-          out.rival_matched_fraction = matched;
+        if (d > lc.ambiguity_distance_m && !(score <= out.rival_matched_fraction)) {
+          out.rival_matched_fraction = score;
           out.rival_distance_m = d;
         }
       }
@@ -454,12 +473,12 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
                              out.prior_chi2, lc.max_prior_chi2);
     return out;
   }
-  if (out.rival_matched_fraction > solved->matched_fraction - lc.ambiguity_margin) {
+  if (out.rival_matched_fraction > out.search_score - lc.ambiguity_margin) {
     out.status = LocalizationStatus::kAmbiguous;
     out.reason = fmt::format("a start {:.1f} m away matched {:.0f} % of the points, this one "
                              "{:.0f} %: the search cannot tell the two places apart",
                              out.rival_distance_m, 100 * out.rival_matched_fraction,
-                             100 * solved->matched_fraction);
+                             100 * out.search_score);
     out.T_rm = map::Invert(map::UncertainTransform{solved->T_ts, Symmetric(solved->covariance)});
     return out;
   }

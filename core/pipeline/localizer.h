@@ -88,6 +88,10 @@ struct LocalizationConfig {
   // ambiguity_margin of its matched fraction (tracking from a tight prior is not tested).
   double ambiguity_distance_m = 1.0;
   double ambiguity_margin = 0.05;
+  // What a search ranks its starts by (and the ambiguity test compares): the share of the
+  // scan's points with a map point within this distance once converged; 0 ranks by the
+  // ICP's own matched fraction (within its gates).
+  double search_score_gate_m = 0.0;
   // Which submaps a scan is matched against: the closest teach vertex's (the paper), or the
   // most recent experience there, the latest run recorded with the map's sensor that is
   // joined to that teach vertex by a spatial edge (a repeat saved with its run).
@@ -155,6 +159,9 @@ struct Localization {
   // Search: the best matched fraction among the starts that converged more than
   // ambiguity_distance_m from the result (NaN if none did), and how far that one lay.
   double rival_matched_fraction = std::numeric_limits<double>::quiet_NaN();
+  // Search: this result's score in the same terms (LocalizationConfig::search_score_gate_m);
+  // NaN when not searched.
+  double search_score = std::numeric_limits<double>::quiet_NaN();
   double rival_distance_m = std::numeric_limits<double>::quiet_NaN();
 
   bool localized() const { return status == LocalizationStatus::kLocalized; }
@@ -203,6 +210,9 @@ class Localizer {
 
   Localizer(const LocalizationConfig& config, const map::PoseGraph& map,
             const map::MapSensor& live);
+
+  // A converged search start's score (LocalizationConfig::search_score_gate_m), over source_.
+  double SearchScore(const estimation::IcpResult& solved, const cloud::VoxelHashMap& grid) const;
 
   LocalizationConfig config_;
   const map::PoseGraph* map_;

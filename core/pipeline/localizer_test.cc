@@ -2,6 +2,8 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+
 #include "core/pipeline/internal/yard_drive.h"
 #include "core/pipeline/teach.h"
 
@@ -89,6 +91,32 @@ TEST_CASE("the localizer says why it did not localize") {
   const Localization lost = localizer->Localize(scan, 0, Prior(far * truth, 0.5, 0.05), false, 0);
   CHECK_FALSE(lost.localized());
   CHECK_FALSE(lost.reason.empty());
+}
+
+TEST_CASE("a search ranks its starts by the points within search_score_gate_m") {
+  const OneVertexMap m = MakeMap();
+  const cloud::PointCloud scan = RobotFrameScan(m.drive, m.drive.T_robot_sensor);
+  const SE3 T_r_yard =
+      SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
+  const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
+  LocalizationConfig config = LocalizationConfig::LidarToLidar();
+  auto by_icp = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(by_icp.ok());
+  const Localization searched = by_icp->Localize(scan, 0, Prior(truth, 0.5, 0.05), true, 2);
+  REQUIRE_MESSAGE(searched.localized(), searched.reason);
+  CHECK(searched.search_score == searched.matched_fraction);  // gate 0: ICP's own fraction
+  const Localization tracked = by_icp->Localize(scan, 0, Prior(truth, 0.5, 0.05), false, 0);
+  CHECK(std::isnan(tracked.search_score));  // tracking does not rank starts
+
+  config.search_score_gate_m = 0.02;  // 2 cm: fewer points lie that close than within 1 m
+  auto tight = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(tight.ok());
+  const Localization t = tight->Localize(scan, 0, Prior(truth, 0.5, 0.05), true, 2);
+  CHECK(t.search_score > 0.0);
+  CHECK(t.search_score < t.matched_fraction);
+
+  config.search_score_gate_m = -1.0;
+  CHECK_FALSE(Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor}).ok());
 }
 
 }  // namespace

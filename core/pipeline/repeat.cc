@@ -202,11 +202,11 @@ Localization Repeat::LocalizeScan(const OdometryEstimate& f, const cloud::PointC
   // Before the first localization and after a silence, the prior says little about where
   // along the route the robot is: search the chain too.
   if ((lost_ || !localized_once_) && !result.localized()) {
-    std::vector<std::pair<Eigen::Vector2d, double>> hits;  // robot position in m, matched
+    std::vector<std::pair<Eigen::Vector2d, double>> hits;  // robot position in m, score
     std::optional<std::pair<Localization, map::VertexId>> best;
     Eigen::Vector2d best_at = Eigen::Vector2d::Zero();
     if (result.status == LocalizationStatus::kAmbiguous)
-      hits.push_back({result.T_rm.T.Inverse().Translation().head<2>(), result.matched_fraction});
+      hits.push_back({result.T_rm.T.Inverse().Translation().head<2>(), result.search_score});
     // Along the chain: the robot placed relative to further vertices as the prior places it
     // relative to m, search_vertices_per_scan of them a scan, nearest first, either side in
     // turn; the best must stand out from every other place found (the ambiguity test).
@@ -233,13 +233,13 @@ Localization Repeat::LocalizeScan(const OdometryEstimate& f, const cloud::PointC
       if (!T_vm.ok()) continue;
       const Eigen::Vector2d at =
           (T_vm->T.Inverse() * candidate.T_rm.T.Inverse()).Translation().head<2>();
-      hits.push_back({at, candidate.matched_fraction});
+      hits.push_back({at, candidate.search_score});
       if (!candidate.localized()) continue;
       const double structure = candidate.structure_matched_fraction;
       if (candidate.matched_fraction < lc.chain_min_matched_fraction ||
           (!std::isnan(structure) && structure < lc.chain_min_matched_fraction))
         continue;
-      if (!best || candidate.matched_fraction > best->first.matched_fraction) {
+      if (!best || candidate.search_score > best->first.search_score) {
         best = std::make_pair(std::move(candidate), *v);
         best_at = at;
       }
@@ -252,14 +252,14 @@ Localization Repeat::LocalizeScan(const OdometryEstimate& f, const cloud::PointC
           rival = matched;
           rival_m = (position - best_at).norm();
         }
-      if (rival > best->first.matched_fraction - lc.ambiguity_margin) {
+      if (rival > best->first.search_score - lc.ambiguity_margin) {
         result = std::move(best->first);
         result.status = LocalizationStatus::kAmbiguous;
         result.rival_matched_fraction = rival;
         result.rival_distance_m = rival_m;
         result.reason = fmt::format("vertices {:.1f} m apart along the map match {:.0f} % and "
                                     "{:.0f} %: the search cannot tell the two places apart",
-                                    rival_m, 100 * rival, 100 * result.matched_fraction);
+                                    rival_m, 100 * rival, 100 * result.search_score);
       } else {
         result = std::move(best->first);
         m = best->second;
