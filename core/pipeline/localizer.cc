@@ -67,6 +67,13 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   // converged (98 % at starts 0.25 m and 1.08 m off on a 40 m repeat, which then kept the
   // second for the whole drive); within the Cauchy loss's 0.5 m, 47 % against 40 %.
   c.search_score_gate_m = 0.5;
+  // A search result must match this share (within the 2 m gates): the true poses of the
+  // demo's 300 m repeat match 0.91 at the least (1st percentile 0.93), the first scans after
+  // the 30 s silence of tests/repeat_recovery_test 0.90; a drive 3 km from the map, on other
+  // streets, matched up to 0.84 (0.49-0.84 on a second such drive) and 14 of its 20 scans
+  // were "localized" without this test. Within 0.5 m the two overlap (0.56 after the silence,
+  // 0.54 on the far drive).
+  c.search_min_matched_fraction = 0.87;
   return c;
 }
 
@@ -78,7 +85,12 @@ LocalizationConfig LocalizationConfig::RadarToLidar() {
   c.initial_gates = {5.0, 2.0};
   c.min_matched_fraction = 0.2;  // the radar sees past and beyond what the lidar mapped
   c.search_max_weakest_sigma_m = 0.3;  // 1.5 x its 0.20 m on the 150 m repeat
-  c.search_score_gate_m = 0.0;  // its matched fraction already discriminates (1 m planar gate)
+  c.search_score_gate_m = 0.0;  // its matched fraction (within the 1 m planar gate)
+  // The true poses of the demo's 300 m repeat match 0.36-0.54 (5th percentile 0.40, median
+  // 0.54; its first search 0.52); a drive 3 km away on other streets matched 0.33-0.39 and 17
+  // of its 20 scans were "localized" without this test. A search waits for a scan above
+  // both: tracking, not the search, carries it through the weaker ones.
+  c.search_min_matched_fraction = 0.45;
   return c;
 }
 
@@ -103,6 +115,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
     return Error{"localization.chain_min_matched_fraction must lie in [0, 1]"};
   if (!(c.search_score_gate_m >= 0.0) || !std::isfinite(c.search_score_gate_m))
     return Error{"localization.search_score_gate_m must be >= 0 (0: the ICP's matched fraction)"};
+  if (!(c.search_min_matched_fraction >= 0.0 && c.search_min_matched_fraction <= 1.0))
+    return Error{"localization.search_min_matched_fraction must lie in [0, 1]"};
   if (!(c.ambiguity_distance_m > 0.0) || !(c.ambiguity_margin >= 0.0 && c.ambiguity_margin <= 1.0))
     return Error{"localization.ambiguity_distance_m must be positive and ambiguity_margin lie "
                  "in [0, 1]"};
@@ -438,6 +452,12 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
     out.reason = std::to_string(static_cast<int>(100 * solved->matched_fraction + 0.5)) +
                  " % of the points matched, the acceptance test asks " +
                  std::to_string(static_cast<int>(100 * lc.min_matched_fraction + 0.5)) + " %";
+    return out;
+  }
+  if (search && solved->matched_fraction < lc.search_min_matched_fraction) {
+    out.status = LocalizationStatus::kTooFewMatches;
+    out.reason = fmt::format("{:.0f} % of the points matched; a search result needs {:.0f} %",
+                             100 * solved->matched_fraction, 100 * lc.search_min_matched_fraction);
     return out;
   }
   if (!flatten_ && lc.icp.residual == estimation::IcpResidual::kPointToPlane) {

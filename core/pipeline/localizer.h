@@ -92,6 +92,8 @@ struct LocalizationConfig {
   // scan's points with a map point within this distance once converged; 0 ranks by the
   // ICP's own matched fraction (within its gates).
   double search_score_gate_m = 0.0;
+  // The matched fraction a search result needs, beyond min_matched_fraction (0: no more).
+  double search_min_matched_fraction = 0.0;
   // Which submaps a scan is matched against: the closest teach vertex's (the paper), or the
   // most recent experience there, the latest run recorded with the map's sensor that is
   // joined to that teach vertex by a spatial edge (a repeat saved with its run).

@@ -115,7 +115,24 @@ TEST_CASE("a search ranks its starts by the points within search_score_gate_m") 
   CHECK(t.search_score > 0.0);
   CHECK(t.search_score < t.matched_fraction);
 
+  // A search result must match more than tracking asks: a place that merely resembles the
+  // map is refused, and says so.
+  // One point in five far from anything mapped: tracking accepts it, a search at 0.9 does not.
+  cloud::PointCloud partly = scan;
+  for (size_t i = 0; i < partly.size(); i += 5) partly.points[i].position.z() += 40.0f;
+  config.search_score_gate_m = 0.0;
+  config.search_min_matched_fraction = 0.9;
+  auto demanding = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(demanding.ok());
+  const Localization refused = demanding->Localize(partly, 0, Prior(truth, 0.5, 0.05), true, 2);
+  CHECK(refused.status == LocalizationStatus::kTooFewMatches);
+  CHECK(refused.reason.find("a search result needs") != std::string::npos);
+  CHECK(demanding->Localize(partly, 0, Prior(truth, 0.5, 0.05), false, 0).localized());
+
   config.search_score_gate_m = -1.0;
+  CHECK_FALSE(Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor}).ok());
+  config.search_score_gate_m = 0.0;
+  config.search_min_matched_fraction = 1.5;
   CHECK_FALSE(Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor}).ok());
 }
 
