@@ -27,6 +27,7 @@ cc_library(
         "//core/base:atomic_file",
         "//core/base:result",
         "//sensors/boreas/internal:file_io",
+        "//sensors/model:sensor_model",
     ],
 )
 
@@ -48,6 +49,7 @@ cc_library(
         "//core/base:atomic_file",
         "//core/base:result",
         "//sensors/boreas/internal:file_io",
+        "//sensors/model:sensor_model",
         "@opencv",
     ],
 )

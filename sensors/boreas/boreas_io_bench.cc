@@ -64,13 +64,13 @@ int main(int argc, char** argv) {
   if (Time(10, [&] { auto p = whiteout::boreas::WriteLidarBin(lidar, dir); lidar_path = p.ok() ? *p : fs::path(); return p.ok(); }, &ms))
     std::printf("lidar .bin write, 220000 points: median %.2f ms\n", ms);
   else status = 1;
-  if (Time(10, [&] { return whiteout::boreas::ReadLidarBin(lidar_path).ok(); }, &ms))
+  if (Time(10, [&] { return whiteout::boreas::ReadLidarBin(lidar_path, whiteout::sensors::AlphaPrimeLidarModel()).ok(); }, &ms))
     std::printf("lidar .bin read + validate, 220000 points: median %.2f ms\n", ms);
   else status = 1;
   if (Time(5, [&] { auto p = whiteout::boreas::WriteRadarPng(radar, dir); radar_path = p.ok() ? *p : fs::path(); return p.ok(); }, &ms))
     std::printf("radar PNG write, 400 x 3371: median %.2f ms\n", ms);
   else status = 1;
-  if (Time(5, [&] { return whiteout::boreas::ReadRadarPng(radar_path).ok(); }, &ms))
+  if (Time(5, [&] { return whiteout::boreas::ReadRadarPng(radar_path, whiteout::sensors::BoreasRadarModelByDate(radar.stamp_us)).ok(); }, &ms))
     std::printf("radar PNG read, 400 x 3371: median %.2f ms\n", ms);
   else status = 1;
 

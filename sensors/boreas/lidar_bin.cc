@@ -27,7 +27,8 @@ int FirstNonFiniteField(const LidarPoint& p) {
 
 }  // namespace
 
-Result<LidarScan> ReadLidarBin(const std::filesystem::path& path) {
+Result<LidarScan> ReadLidarBin(const std::filesystem::path& path,
+                               const sensors::LidarModel& model) {
   auto stamp = internal::StampFromFileName(path, ".bin");
   if (!stamp.ok()) return stamp.error();
   auto bytes = internal::ReadFileBytes(path);
@@ -49,6 +50,9 @@ Result<LidarScan> ReadLidarBin(const std::filesystem::path& path) {
                    kFieldNames[k] + " field"};
     }
   }
+  if (model.point_time == sensors::LidarPointTime::kFromAzimuth)
+    sensors::AssignPointTimesFromAzimuth(model, &scan);
+  if (Status s = sensors::CheckLidarScan(scan, model, path.string()); !s.ok()) return s.error();
   return scan;
 }
 

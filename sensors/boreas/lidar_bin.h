@@ -6,15 +6,19 @@
 
 #include "core/base/result.h"
 #include "sensors/boreas/lidar_scan.h"
+#include "sensors/model/sensor_model.h"
 
 namespace whiteout::boreas {
 
 inline constexpr size_t kLidarRecordBytes = 24;
 
-// Reads one sweep; the stamp comes from the file name. An empty file, a size that is
-// not a multiple of 24 bytes, a NaN/inf field, or a bad file name is an error naming
-// the file and the problem.
-Result<LidarScan> ReadLidarBin(const std::filesystem::path& path);
+// Reads one sweep of the declared sensor; the stamp comes from the file name. An empty
+// file, a size that is not a multiple of 24 bytes, a NaN/inf field, a bad file name, or a
+// point the sensor cannot produce (sensors::CheckLidarScan: range, intensity, laser id,
+// time within the sweep, a sweep cut short) is an error naming the file and the problem.
+// A model whose point time is kFromAzimuth replaces the stored times before the check.
+Result<LidarScan> ReadLidarBin(const std::filesystem::path& path,
+                               const sensors::LidarModel& model);
 
 // Writes `dir/<scan.stamp_us>.bin` (temp file then rename) and returns its path.
 // Refuses empty scans and non-finite fields, which the reader would reject.

@@ -33,7 +33,7 @@ std::string DepthName(int depth) {
 }  // namespace
 
 Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
-                               std::optional<double> resolution_m) {
+                               const sensors::RadarModel& model) {
   const std::string name = path.string();
   auto stamp = internal::StampFromFileName(path, ".png");
   if (!stamp.ok()) return stamp.error();
@@ -64,8 +64,8 @@ Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
   RadarScan scan;
   scan.stamp_us = *stamp;
   scan.num_bins = img.cols - kRadarMetaBytes;
-  scan.resolution_m = resolution_m ? *resolution_m : BoreasRadarResolution(scan.stamp_us);
-  scan.range_offset_m = kRadarRangeOffsetM;
+  scan.resolution_m = model.resolution_m;
+  scan.range_offset_m = model.range_offset_m;
   if (!(scan.resolution_m > 0.0)) {
     return Error{name + ": range resolution " + std::to_string(scan.resolution_m) +
                  " m is not positive"};
@@ -83,17 +83,14 @@ Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
     scan.valid[a] = row[10];
     std::memcpy(scan.power.data() + size_t(a) * scan.num_bins, row + kRadarMetaBytes,
                 size_t(scan.num_bins));
-    if (scan.encoder[a] >= kRadarEncoderTicks) {
-      return Error{name + ": row " + std::to_string(a) + ": encoder value " +
-                   std::to_string(scan.encoder[a]) + " outside 0..5599"};
-    }
-    scan.azimuths_rad[a] = scan.encoder[a] / kRadarEncoderTicks * kTwoPi;
+    scan.azimuths_rad[a] = double(scan.encoder[a]) / model.encoder_ticks * kTwoPi;
     if (a > 0 && scan.azimuth_times_us[a] < scan.azimuth_times_us[a - 1]) {
       return Error{name + ": azimuth timestamps not increasing: row " + std::to_string(a) +
                    " has " + std::to_string(scan.azimuth_times_us[a]) + " us after " +
                    std::to_string(scan.azimuth_times_us[a - 1]) + " us"};
     }
   }
+  if (Status s = sensors::CheckRadarScan(scan, model, name); !s.ok()) return s.error();
   return scan;
 }
 

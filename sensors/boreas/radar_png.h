@@ -4,22 +4,24 @@
 #pragma once
 
 #include <filesystem>
-#include <optional>
 
 #include "core/base/result.h"
 #include "sensors/boreas/radar_scan.h"
+#include "sensors/model/sensor_model.h"
 
 namespace whiteout::boreas {
 
 inline constexpr int kRadarMetaBytes = 11;
 
-// Reads one sweep; the stamp comes from the file name. The range resolution is chosen
-// by date (BoreasRadarResolution) unless `resolution_m` is given. A 16-bit or colour
-// image, width < 12, zero rows, decreasing azimuth times, an encoder value outside
-// 0..5599, or a bad file name is an error naming the file and the problem. (Whether the
-// rows make one whole sweep of the sensor is checked against its model: CheckRadarScan.)
+// Reads one sweep of the declared sensor (for Boreas data without a sensors.yaml:
+// sensors::BoreasRadarModelByDate); the stamp comes from the file name, resolution and
+// range offset from the model. A 16-bit or colour image, width < 12, zero rows,
+// decreasing azimuth times, a bad file name, or rows that are not one whole sweep of the
+// model (sensors::CheckRadarScan: azimuth and bin counts, encoders in 0..ticks-1 turning
+// once round in order, row times within a sweep of the stamp) is an error naming the file
+// and the problem.
 Result<RadarScan> ReadRadarPng(const std::filesystem::path& path,
-                               std::optional<double> resolution_m = std::nullopt);
+                               const sensors::RadarModel& model);
 
 // Writes `dir/<scan.stamp_us>.png` (temp file then rename) and returns its path.
 // Stores encoder, valid, azimuth times and power; resolution and azimuths_rad are not

@@ -125,6 +125,8 @@ Status ValidateRadarModel(const RadarModel& m, const std::string& where) {
 Status ValidateLidarModel(const LidarModel& m, const std::string& where) {
   auto bad = [&](const std::string& what) { return Error{where + ": lidar model: " + what}; };
   if (m.num_rings < 0) return bad("rings must be >= 0");
+  if (!(m.max_range_m > 0.0) || !std::isfinite(m.max_range_m)) return bad("max_range_m must be positive");
+  if (!(m.max_intensity >= 0.0) || !std::isfinite(m.max_intensity)) return bad("max_intensity must be >= 0");
   if (m.rotation_period_us <= 0) return bad("rotation period must be positive");
   if (!(m.stamp_fraction >= 0.0 && m.stamp_fraction <= 1.0))
     return bad("stamp_fraction must be in [0, 1]");
@@ -168,6 +170,17 @@ Status CheckRadarScan(const boreas::RadarScan& scan, const RadarModel& model,
     return Error{where + "azimuth times span " + std::to_string(span) + " us, more than two " +
                  "sweeps of the " + model.name};
   }
+  // Each row is within one period of the file's stamp (the time of a row mid-sweep on
+  // Boreas; a row at the start or end on other layouts still passes).
+  for (int a = 0; a < m; ++a) {
+    const int64_t off = scan.azimuth_times_us[a] - scan.stamp_us;
+    if (off > model.sweep_period_us || off < -model.sweep_period_us) {
+      return Error{where + "row " + std::to_string(a) + ": azimuth time " +
+                   std::to_string(scan.azimuth_times_us[a]) + " us is " + std::to_string(off) +
+                   " us from the file's stamp, more than one sweep (" +
+                   std::to_string(model.sweep_period_us) + " us) of the " + model.name};
+    }
+  }
   return Ok{};
 }
 
@@ -175,22 +188,46 @@ Status CheckLidarScan(const boreas::LidarScan& scan, const LidarModel& model,
                       const std::string& file) {
   const std::string where = file + ": ";
   if (scan.points.empty()) return Error{where + "no points"};
+  const double period_s = model.rotation_period_us * 1e-6;
+  // A point's time lies within its turn: from the stamp's fraction of the turn back to the
+  // turn's start, forward to its end; half a turn of margin either side for a stamp set a
+  // little off the sweep's middle.
+  const double t_lo = -(model.stamp_fraction + 0.5) * period_s;
+  const double t_hi = (1.5 - model.stamp_fraction) * period_s;
+  auto bad = [&](size_t i, const std::string& what) {
+    return Error{where + "point " + std::to_string(i) + ": " + what};
+  };
   float t_min = scan.points[0].t, t_max = t_min;
   for (size_t i = 0; i < scan.points.size(); ++i) {
     const boreas::LidarPoint& p = scan.points[i];
-    if (!std::isfinite(p.t)) return Error{where + "point " + std::to_string(i) + ": time not finite"};
-    if (model.num_rings > 0) {
-      const float id = p.laser_id;
-      if (!(id >= 0.0f && id < float(model.num_rings)) || id != std::floor(id)) {
-        return Error{where + "point " + std::to_string(i) + ": laser id " + Num(id) +
-                     " is not an integer in 0.." + std::to_string(model.num_rings - 1) + " (" +
-                     model.name + ")"};
-      }
+    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
+      return bad(i, "coordinates not finite");
+    const double range = std::sqrt(double(p.x) * p.x + double(p.y) * p.y + double(p.z) * p.z);
+    if (range > model.max_range_m) {
+      return bad(i, "range " + Num(range) + " m is beyond the " + Num(model.max_range_m) +
+                        " m the " + model.name + " can return");
+    }
+    if (!(p.intensity >= 0.0f && p.intensity <= model.max_intensity)) {
+      return bad(i, "intensity " + Num(p.intensity) + " outside 0.." + Num(model.max_intensity) +
+                        " (" + model.name + ")");
+    }
+    const float id = p.laser_id;
+    if (!(id >= 0.0f) || id != std::floor(id) ||
+        (model.num_rings > 0 && !(id < float(model.num_rings)))) {
+      const std::string want = model.num_rings > 0
+                                   ? "an integer in 0.." + std::to_string(model.num_rings - 1)
+                                   : std::string("a non-negative integer");
+      return bad(i, "laser id " + Num(id) + " is not " + want + " (" + model.name + ")");
+    }
+    if (!std::isfinite(p.t)) return bad(i, "time not finite");
+    if (!(p.t >= t_lo && p.t <= t_hi)) {
+      return bad(i, "time " + Num(p.t) + " s from the stamp is outside the sweep (" + Num(t_lo) +
+                        ".." + Num(t_hi) + " s for a " + Num(period_s) + " s turn of the " +
+                        model.name + ")");
     }
     t_min = std::min(t_min, p.t);
     t_max = std::max(t_max, p.t);
   }
-  const double period_s = model.rotation_period_us * 1e-6;
   const double span_s = double(t_max) - double(t_min);
   if (span_s > 1.5 * period_s) {
     return Error{where + "points span " + Num(span_s) + " s, more than one turn (" +

@@ -49,6 +49,14 @@ struct LidarModel {
   // for kFromAzimuth) is rejected as truncated. 0.5 still accepts a sensor blocked over
   // half its field of view (snow on the window).
   double min_sweep_fraction = 0.5;
+  // The farthest return the sensor reports; a point beyond it is a corrupt record. The
+  // default is the Velodyne Alpha-Prime's specified 300 m (docs/BOREAS.md) plus 10 %, the
+  // longest-range lidar the project reads or simulates (the simulator stops at 300 m).
+  double max_range_m = 330.0;
+  // Intensity as stored: a Velodyne reports calibrated reflectivity in one byte (0-100
+  // diffuse, 101-255 retro-reflective); the simulator writes 0..255, the real RADIATE
+  // HDL-32 sweeps (../shared/data/radiate-fog) hold 0..145.
+  double max_intensity = 255.0;
 
   std::string Describe() const;
 };
@@ -75,12 +83,15 @@ Status ValidateRadarModel(const RadarModel& model, const std::string& where);
 Status ValidateLidarModel(const LidarModel& model, const std::string& where);
 
 // Checks a scan against its model: azimuth count, bin count, encoder values in
-// [0, ticks) turning once round in order, azimuth times spanning about one sweep. The
-// error names `file`.
+// [0, ticks) turning once round in order, azimuth times spanning about one sweep and
+// every row within one sweep period of the file's stamp. The error names `file`.
 Status CheckRadarScan(const boreas::RadarScan& scan, const RadarModel& model,
                       const std::string& file);
-// Checks a scan against its model: laser ids, the sweep's extent (a sweep cut short, e.g.
-// a file truncated on a point boundary, is an error), finite times. The error names `file`.
+// Checks a scan against its model: finite coordinates within the sensor's range,
+// intensity within 0..max_intensity, laser ids integers below the ring count, each
+// point's time within the sweep (the stamp's fraction of the turn, half a turn of
+// margin either side), and the sweep's extent (a sweep cut short, e.g. a file truncated
+// on a point boundary, is an error). The error names `file`, the point and the field.
 Status CheckLidarScan(const boreas::LidarScan& scan, const LidarModel& model,
                       const std::string& file);
 

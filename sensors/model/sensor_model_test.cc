@@ -130,6 +130,8 @@ TEST_CASE("sensors.yaml round-trips and rejects bad or unknown keys with the fil
   SensorModels models;
   models.radar = RadiateRadarModel();
   models.lidar = SpinningLidarModel("Velodyne HDL-32E", 32, 100000, 1.0);
+  models.lidar->max_range_m = 120.0;
+  models.lidar->max_intensity = 100.0;
   {
     std::ofstream(dir / kSensorsYaml) << SensorsYamlText(models);
   }
@@ -144,6 +146,8 @@ TEST_CASE("sensors.yaml round-trips and rejects bad or unknown keys with the fil
   CHECK(back->lidar->num_rings == 32);
   CHECK(back->lidar->point_time == LidarPointTime::kFromAzimuth);
   CHECK(back->lidar->stamp_fraction == 1.0);
+  CHECK(back->lidar->max_range_m == 120.0);
+  CHECK(back->lidar->max_intensity == 100.0);
   CHECK(Contains(back->radar->source, "sensors.yaml"));
 
   auto write = [&](const std::string& text) {
@@ -159,6 +163,8 @@ TEST_CASE("sensors.yaml round-trips and rejects bad or unknown keys with the fil
   CHECK_FALSE(write("radar:\n  resolution_m: -1\n").ok());
   CHECK_FALSE(write("radar:\n  resolution_m: abc\n").ok());
   CHECK_FALSE(write("lidar:\n  point_time: sometimes\n").ok());
+  CHECK_FALSE(write("lidar:\n  max_range_m: 0\n").ok());
+  CHECK_FALSE(write("lidar:\n  max_intensity: -1\n").ok());
   CHECK_FALSE(write("camera:\n  x: 1\n").ok());
   CHECK_FALSE(write("radar: [1, 2\n").ok());
   auto none = ReadSensorsYamlIfPresent(dir / "nowhere");

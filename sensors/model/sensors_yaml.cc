@@ -83,7 +83,9 @@ Result<LidarModel> ParseLidar(const YAML::Node& node, const std::string& file) {
   for (Status st : {s.Get("name", &m.name), s.Get("rings", &m.num_rings), s.Get("rotation_hz", &hz),
                     s.Get("point_time", &point_time), s.Get("stamp_fraction", &m.stamp_fraction),
                     s.Get("clockwise", &m.clockwise),
-                    s.Get("min_sweep_fraction", &m.min_sweep_fraction), s.NoOtherKeys()})
+                    s.Get("min_sweep_fraction", &m.min_sweep_fraction),
+                    s.Get("max_range_m", &m.max_range_m), s.Get("max_intensity", &m.max_intensity),
+                    s.NoOtherKeys()})
     if (!st.ok()) return st.error();
   if (!(hz > 0.0) || !std::isfinite(hz)) return Error{file + ": lidar.rotation_hz must be positive"};
   m.rotation_period_us = std::llround(1e6 / hz);
@@ -151,7 +153,9 @@ std::string SensorsYamlText(const SensorModels& models) {
       << (l.point_time == LidarPointTime::kStored ? "stored" : "from_azimuth")
       << "\n  stamp_fraction: " << Num(l.stamp_fraction)
       << "\n  clockwise: " << (l.clockwise ? "true" : "false")
-      << "\n  min_sweep_fraction: " << Num(l.min_sweep_fraction) << "\n";
+      << "\n  min_sweep_fraction: " << Num(l.min_sweep_fraction)
+      << "\n  max_range_m: " << Num(l.max_range_m) << "\n  max_intensity: " << Num(l.max_intensity)
+      << "\n";
   }
   return o.str();
 }

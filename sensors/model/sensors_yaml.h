@@ -17,6 +17,8 @@
 //     stamp_fraction: 1.0       # where in the turn the frame stamp falls
 //     clockwise: true
 //     min_sweep_fraction: 0.5
+//     max_range_m: 330          # default: Alpha-Prime 300 m + 10 %
+//     max_intensity: 255        # default: one byte of reflectivity
 //
 // Unknown keys are errors (a misspelt key must not silently fall back to a default).
 #pragma once

@@ -118,6 +118,22 @@ TEST_CASE("RADIATE folder errors name the file") {
     REQUIRE_FALSE(r.ok());
     CHECK(Contains(r.error().message, "laser id 40"));
   }
+  SUBCASE("a real lidar sweep with a point beyond the HDL-32E's range or an intensity of 4.9e6") {
+    const fs::path dir = SmallCopy("radiate_far_point");
+    const fs::path csv = dir / "velo_lidar/000018.csv";
+    std::ifstream in(csv);
+    const std::string sweep((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    in.close();
+    REQUIRE(ReadVeloCsv(csv, 0).ok());
+    std::ofstream(csv) << "-0.46426,-0.18852,-1e13,2,17\n" << sweep;
+    auto far = ReadVeloCsv(csv, 0);
+    REQUIRE_FALSE(far.ok());
+    CHECK(Contains(far.error().message, "000018.csv: point 0: range 1e+13 m is beyond the 120 m"));
+    std::ofstream(csv) << "-0.46426,-0.18852,-0.070422,4.9e6,17\n" << sweep;
+    auto bright = ReadVeloCsv(csv, 0);
+    REQUIRE_FALSE(bright.ok());
+    CHECK(Contains(bright.error().message, "000018.csv: point 0: intensity 4.9e+06 outside 0..255"));
+  }
   SUBCASE("a radar scan that is not RADIATE's size") {
     const fs::path dir = SmallCopy("radiate_bad_png");
     std::ofstream(dir / "sensors.yaml") << "radar:\n  resolution_m: 0.0438\n  azimuths: 400\n  range_bins: 3768\n";

@@ -11,6 +11,7 @@ namespace whiteout::radiate {
 sensors::LidarModel RadiateLidarModel() {
   sensors::LidarModel m = sensors::SpinningLidarModel("Velodyne HDL-32E (RADIATE)", 32, 100000, 1.0);
   m.source = "RADIATE: 32 rings, 10 Hz; stamp = last packet (ROS velodyne driver)";
+  m.max_range_m = 120.0;  // HDL-32E datasheet: up to 100 m; + 20 %
   return m;
 }
 

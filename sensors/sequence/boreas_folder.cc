@@ -105,12 +105,7 @@ Result<boreas::LidarScan> BoreasFolder::Lidar(size_t index) const {
                  std::to_string(lidar_times_.size()) + " frames)"};
   }
   const fs::path path = LidarPath(index);
-  auto scan = boreas::ReadLidarBin(path);
-  if (!scan.ok()) return scan;
-  if (lidar_model_.point_time == LidarPointTime::kFromAzimuth)
-    AssignPointTimesFromAzimuth(lidar_model_, &*scan);
-  if (Status s = CheckLidarScan(*scan, lidar_model_, path.string()); !s.ok()) return s.error();
-  return scan;
+  return boreas::ReadLidarBin(path, lidar_model_);
 }
 
 Result<boreas::RadarScan> BoreasFolder::Radar(size_t index) const {
@@ -119,11 +114,7 @@ Result<boreas::RadarScan> BoreasFolder::Radar(size_t index) const {
                  std::to_string(radar_times_.size()) + " frames)"};
   }
   const fs::path path = RadarPath(index);
-  auto scan = boreas::ReadRadarPng(path, radar_model_.resolution_m);
-  if (!scan.ok()) return scan;
-  scan->range_offset_m = radar_model_.range_offset_m;
-  if (Status s = CheckRadarScan(*scan, radar_model_, path.string()); !s.ok()) return s.error();
-  return scan;
+  return boreas::ReadRadarPng(path, radar_model_);
 }
 
 }  // namespace whiteout::sensors

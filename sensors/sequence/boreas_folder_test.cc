@@ -200,7 +200,7 @@ TEST_CASE("scans that disagree with the sensor's model are errors naming the fil
     CHECK(Contains(scan.error().message, "cut short"));
   }
   SUBCASE("radar rows missing") {
-    auto scan = boreas::ReadRadarPng(radar_file);
+    auto scan = boreas::ReadRadarPng(radar_file, BoreasRadarModelByDate(1628184886551599));
     REQUIRE(scan.ok());
     const int keep = 380;
     scan->azimuth_times_us.resize(keep);
@@ -216,7 +216,7 @@ TEST_CASE("scans that disagree with the sensor's model are errors naming the fil
     CHECK(Contains(bad.error().message, "380 azimuth rows"));
   }
   SUBCASE("radar encoder values outside 0..5599 or out of order") {
-    auto scan = boreas::ReadRadarPng(radar_file);
+    auto scan = boreas::ReadRadarPng(radar_file, BoreasRadarModelByDate(1628184886551599));
     REQUIRE(scan.ok());
     scan->encoder[200] = 9000;
     REQUIRE(boreas::WriteRadarPng(*scan, dir / "radar").ok());

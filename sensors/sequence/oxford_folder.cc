@@ -16,6 +16,7 @@ namespace fs = std::filesystem;
 LidarModel OxfordLidarModel() {
   LidarModel m = SpinningLidarModel("Velodyne HDL-32E (Oxford Radar RobotCar)", 32, 100000, 1.0);
   m.source = "Oxford Radar RobotCar: HDL-32E, 10 Hz; stamp assumed at the end of the sweep";
+  m.max_range_m = 120.0;  // HDL-32E datasheet: up to 100 m; + 20 %
   return m;
 }
 
@@ -86,11 +87,7 @@ Result<boreas::RadarScan> OxfordFolder::Radar(size_t index) const {
                  std::to_string(radar_times_.size()) + " frames)"};
   }
   const fs::path path = dir_ / "radar" / boreas::internal::FileNameForStamp(radar_times_[index], ".png");
-  auto scan = boreas::ReadRadarPng(path, radar_model_.resolution_m);
-  if (!scan.ok()) return scan;
-  scan->range_offset_m = radar_model_.range_offset_m;
-  if (Status s = CheckRadarScan(*scan, radar_model_, path.string()); !s.ok()) return s.error();
-  return scan;
+  return boreas::ReadRadarPng(path, radar_model_);
 }
 
 }  // namespace whiteout::sensors

@@ -85,6 +85,11 @@ Status WriteInto(const Sequence& seq, const fs::path& stage, const fs::path& out
     if (!scan->points.empty()) {  // the declared sweep extent is the shortest one written
       float lo = scan->points[0].t, hi = lo;
       for (const auto& p : scan->points) lo = std::min(lo, p.t), hi = std::max(hi, p.t);
+      // The declared rings: as many as the highest laser id written (the reader then
+      // refuses an id no laser of this sensor has).
+      for (const auto& p : scan->points)
+        if (p.laser_id >= 0 && p.laser_id < 1e6f)
+          models.lidar->num_rings = std::max(models.lidar->num_rings, int(p.laser_id) + 1);
       const double frac = (double(hi) - lo) / (models.lidar->rotation_period_us * 1e-6);
       models.lidar->min_sweep_fraction =
           std::min({models.lidar->min_sweep_fraction, 0.5, 0.9 * frac});

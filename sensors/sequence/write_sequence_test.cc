@@ -155,6 +155,9 @@ TEST_CASE("an in-memory sequence written then read back is equal") {
     CHECK(scan->resolution_m == seq.radar[i].resolution_m);
     CHECK(Contains((*back)->RadarModel().source, "sensors.yaml"));
   }
+  // The lidar is declared with as many rings as the highest laser id written (127), so a
+  // laser id no ring of it has is refused on reading.
+  CHECK((*back)->LidarModel().num_rings == 128);
 
   // A second write to the same place is refused and changes nothing.
   const Status again = WriteSequence(seq, out);

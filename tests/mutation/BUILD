@@ -28,6 +28,7 @@ cc_library(
         "//sensors/boreas:lidar_bin",
         "//sensors/boreas:pose_csv",
         "//sensors/boreas:radar_png",
+        "//sensors/model:sensor_model",
         "//sensors/radiate",
         "@eigen",
         "@opencv",

@@ -91,6 +91,15 @@ odometry:
 
 }  // namespace
 
+sensors::LidarModel CorpusLidarModel() { return sensors::AlphaPrimeLidarModel(); }
+
+sensors::RadarModel CorpusRadarModel() {
+  sensors::RadarModel m = sensors::BoreasRadarModelByDate(kStampUs);
+  m.num_bins = 120;
+  m.source = "the mutation corpus' declared radar";
+  return m;
+}
+
 Result<std::vector<CorpusFile>> WriteCorpus(const fs::path& dir) {
   std::vector<CorpusFile> out;
   std::mt19937 rng(7);
@@ -119,7 +128,7 @@ Result<std::vector<CorpusFile>> WriteCorpus(const fs::path& dir) {
   {  // Boreas radar: 400 azimuths x 120 bins
     boreas::RadarScan scan;
     scan.stamp_us = kStampUs;
-    scan.num_bins = 120;
+    scan.num_bins = CorpusRadarModel().num_bins;
     for (int a = 0; a < 400; ++a) {
       scan.azimuth_times_us.push_back(kStampUs + (a - 199) * 625);
       scan.encoder.push_back(static_cast<uint16_t>(a * 14));

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "core/base/result.h"
+#include "sensors/model/sensor_model.h"
 
 namespace whiteout::mutation {
 
@@ -32,6 +33,12 @@ struct CorpusFile {
   std::filesystem::path path;  // the file to mutate
   std::filesystem::path root;  // what the reader opens (the map folder for map files)
 };
+
+// The sensors the corpus' scans are read as, as a sequence folder declares them: the
+// Boreas Alpha-Prime, and the Boreas Navtech of the corpus' date cut to 120 range bins
+// (a sensors.yaml declaring them, as the simulator writes for its scans).
+sensors::LidarModel CorpusLidarModel();
+sensors::RadarModel CorpusRadarModel();
 
 // Writes one valid file of each kind under `dir`.
 Result<std::vector<CorpusFile>> WriteCorpus(const std::filesystem::path& dir);

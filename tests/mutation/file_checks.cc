@@ -148,8 +148,10 @@ std::string MapPlausible(const map::PoseGraph& g) {
 
 Verdict ReadAndJudge(const CorpusFile& f) {
   switch (f.kind) {
-    case FileKind::kLidarBin: return Judge(boreas::ReadLidarBin(f.path), f, &LidarPlausible);
-    case FileKind::kRadarPng: return Judge(boreas::ReadRadarPng(f.path), f, &RadarPlausible);
+    case FileKind::kLidarBin:
+      return Judge(boreas::ReadLidarBin(f.path, CorpusLidarModel()), f, &LidarPlausible);
+    case FileKind::kRadarPng:
+      return Judge(boreas::ReadRadarPng(f.path, CorpusRadarModel()), f, &RadarPlausible);
     case FileKind::kRadiatePng:
       return Judge(radiate::ReadPolarScan(f.path, 1628184886518266), f, &RadiatePlausible);
     case FileKind::kPoseCsv: return Judge(boreas::ReadPoseCsv(f.path), f, &PosesPlausible);

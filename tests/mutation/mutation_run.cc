@@ -1,6 +1,6 @@
 // The long mutation run: `bazel run -c opt //tests/mutation:mutation_run -- [mutations per
 // kind] [seed]` (defaults 5000, 1). Prints one row per file kind; exits 1 on any unnamed
-// error or garbage outside the known (issue 13) lidar/radar reader gaps.
+// error or garbage.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -35,10 +35,9 @@ int main(int argc, char** argv) {
   std::printf("|---|---:|---:|---:|---:|---:|---:|\n");
   for (const auto& [kind, t] : *tallies) {
     total += t.mutations;
-    std::printf("| %s | %d | %d | %d | %d | %d%s | %.1f |\n", KindName(kind), t.mutations,
-                t.rejected, t.accepted, t.unnamed_errors, t.garbage,
-                GarbageIsKnown(kind) && t.garbage ? " (issue 13)" : "", t.max_read_ms);
-    bad |= t.unnamed_errors > 0 || (t.garbage > 0 && !GarbageIsKnown(kind));
+    std::printf("| %s | %d | %d | %d | %d | %d | %.1f |\n", KindName(kind), t.mutations,
+                t.rejected, t.accepted, t.unnamed_errors, t.garbage, t.max_read_ms);
+    bad |= t.unnamed_errors > 0 || t.garbage > 0;
     for (const auto& f : t.failures) std::printf("    %s: %s\n", KindName(kind), f.c_str());
   }
   std::printf("%d mutations in %.1f s (seed %llu), 0 crashes, 0 hangs\n", total, s,

@@ -19,10 +19,6 @@ namespace whiteout::mutation {
 
 namespace fs = std::filesystem;
 
-bool GarbageIsKnown(FileKind kind) {
-  return kind == FileKind::kLidarBin || kind == FileKind::kRadarPng;
-}
-
 namespace {
 
 Result<std::string> ReadAll(const fs::path& p) {

@@ -34,8 +34,4 @@ struct SuiteOptions {
 Result<std::map<FileKind, KindTally>> RunMutationSuite(const std::filesystem::path& work_dir,
                                                        const SuiteOptions& options);
 
-// Known weaknesses owned elsewhere: the lidar and radar readers' structural checks are
-// issue 13's; the suite counts their garbage but does not fail on it.
-bool GarbageIsKnown(FileKind kind);
-
 }  // namespace whiteout::mutation

@@ -25,7 +25,7 @@ TEST_CASE("200 mutations of every file kind: no crash, no hang, no unnamed error
     for (const auto& f : t.failures) MESSAGE("  ", f);
     CHECK(t.mutations == 200);
     CHECK(t.unnamed_errors == 0);
-    if (!GarbageIsKnown(kind)) CHECK(t.garbage == 0);
+    CHECK(t.garbage == 0);
     // Every kind must actually be exercised both ways: most mutations are caught.
     CHECK(t.rejected > 0);
   }
