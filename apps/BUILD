@@ -23,12 +23,28 @@ cc_test(
     deps = [":cli_args", "//third_party:doctest_main"],
 )
 
+# Progress of long commands on stderr: a rewritten line on a terminal, plain lines in a log.
+cc_library(
+    name = "progress_printer",
+    srcs = ["progress_printer.cc"],
+    hdrs = ["progress_printer.h"],
+    deps = ["@fmt"],
+)
+
+cc_test(
+    name = "progress_printer_test",
+    size = "small",
+    srcs = ["progress_printer_test.cc"],
+    deps = [":progress_printer", "//third_party:doctest_main"],
+)
+
 # `whiteout sim`: a simulated Boreas sequence along a real or synthetic route.
 cc_library(
     name = "sim_command",
     srcs = ["sim_command.cc"],
     deps = [
         ":cli_args",
+        ":progress_printer",
         "//sensors/sequence:write_sequence",
         "//sim/route",
         "//sim/sequence",
@@ -95,6 +111,7 @@ cc_binary(
     deps = [
         ":cli_args",
         ":command",
+        ":progress_printer",
         "//apps/runner:odometry_runner",
         "//core/pipeline",
         "//apps/runner:repeat_runner",

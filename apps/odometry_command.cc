@@ -7,6 +7,7 @@
 
 #include "apps/cli_args.h"
 #include "apps/runner/odometry_runner.h"
+#include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
 #include "eval/odometry_file.h"
 #include "sensors/sequence/open_sequence.h"
@@ -58,13 +59,11 @@ int RunOdometryCommand(int argc, char** argv) {
     fmt::print(stderr, "odometry: {}\n", seq.error().message);
     return 1;
   }
+  ProgressPrinter progress("odometry");
   auto run = runner::RunOdometry(
       **seq, *config, static_cast<size_t>(*first), static_cast<size_t>(*count),
-      [](const runner::OdometryProgress& p) {
-        if (p.done % 10 == 0 || p.done == p.total)
-          fmt::print(stderr, "\rodometry: frame {}/{}", p.done, p.total);
-      });
-  fmt::print(stderr, "\n");
+      [&progress](const runner::OdometryProgress& p) { progress.Update(p.done, p.total); });
+  progress.Finish();
   if (!run.ok()) {
     fmt::print(stderr, "odometry: {}\n", run.error().message);
     return 1;

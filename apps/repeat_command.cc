@@ -11,6 +11,7 @@
 
 #include "apps/cli_args.h"
 #include "apps/runner/repeat_runner.h"
+#include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
 #include "core/map/map_io.h"
 #include "eval/localization_file.h"
@@ -72,11 +73,11 @@ int RunRepeatCommand(int argc, char** argv) {
     fmt::print(stderr, "repeat: {}\n", seq.error().message);
     return 1;
   }
-  auto result = runner::RunRepeat(**seq, *graph, *config, [](const runner::OdometryProgress& p) {
-    if (p.done % 10 == 0 || p.done == p.total)
-      fmt::print(stderr, "\rrepeat: frame {}/{}", p.done, p.total);
+  ProgressPrinter progress("repeat");
+  auto result = runner::RunRepeat(**seq, *graph, *config, [&progress](const runner::OdometryProgress& p) {
+    progress.Update(p.done, p.total);
   });
-  fmt::print(stderr, "\n");
+  progress.Finish();
   if (!result.ok()) {
     fmt::print(stderr, "repeat: {}\n", result.error().message);
     return 1;

@@ -9,12 +9,12 @@
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
-#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <string>
 
 #include "apps/cli_args.h"
+#include "apps/progress_printer.h"
 #include "sensors/sequence/write_sequence.h"
 #include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
@@ -53,16 +53,6 @@ fs::path DefaultCalib(const std::string& route) {
     if (fs::exists(beside / "T_radar_lidar.txt")) return beside;
   }
   return fs::path("../shared/data/boreas-calib");
-}
-
-void ProgressBar(size_t done, size_t total, std::chrono::steady_clock::time_point t0) {
-  const int width = 40;
-  const double f = total ? double(done) / total : 1.0;
-  const int fill = int(f * width);
-  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  const double eta = done ? el / done * (total - done) : 0.0;
-  fmt::print(stderr, "\rsim [{}{}] {}/{} frames, {:.0f} s elapsed, ~{:.0f} s left ",
-             std::string(fill, '#'), std::string(width - fill, '.'), done, total, el, eta);
 }
 
 }  // namespace
@@ -222,10 +212,10 @@ int RunSimCommand(int argc, char** argv) {
              season);
   auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
   if (!seq) return fail(seq.error().message, 1);
-  const auto t0 = std::chrono::steady_clock::now();
+  ProgressPrinter progress("sim");
   const Status written = sensors::WriteSequence(
-      **seq, out_dir, [&](size_t done, size_t total) { ProgressBar(done, total, t0); });
-  fmt::print(stderr, "\n");
+      **seq, out_dir, [&](size_t done, size_t total) { progress.Update(done, total); });
+  progress.Finish();
   if (!written) return fail(written.error().message, 1);
   fmt::print("{}\n", out_dir.string());
   return 0;

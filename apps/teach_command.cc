@@ -8,6 +8,7 @@
 
 #include "apps/cli_args.h"
 #include "apps/runner/teach_runner.h"
+#include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
 #include "core/map/map_io.h"
 #include "core/map/map_storage.h"
@@ -51,11 +52,11 @@ int RunTeachCommand(int argc, char** argv) {
     fmt::print(stderr, "teach: {}\n", seq.error().message);
     return 1;
   }
-  auto taught = runner::RunTeach(**seq, config, [](const runner::OdometryProgress& p) {
-    if (p.done % 10 == 0 || p.done == p.total)
-      fmt::print(stderr, "\rteach: frame {}/{}", p.done, p.total);
+  ProgressPrinter progress("teach");
+  auto taught = runner::RunTeach(**seq, config, [&progress](const runner::OdometryProgress& p) {
+    progress.Update(p.done, p.total);
   });
-  fmt::print(stderr, "\n");
+  progress.Finish();
   if (!taught.ok()) {
     fmt::print(stderr, "teach: {}\n", taught.error().message);
     return 1;
