@@ -110,3 +110,22 @@ cc_test(
         "@fmt",
     ],
 )
+
+# A repeat against a map it never meets: 40 m maps from a simulated window of the real
+# 2021-08-05 drive, a repeat 2.2 km away on the same drive; lidar-to-lidar, radar-to-radar
+# and radar-to-lidar localize nothing, and every frame says why.
+cc_test(
+    name = "never_meets_map_test",
+    size = "large",
+    srcs = ["never_meets_map_test.cc"],
+    deps = [
+        "//apps/runner:repeat_runner",
+        "//apps/runner:teach_runner",
+        "//core/pipeline",
+        "//sim/route",
+        "//sim/sequence",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)
