@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "apps/runner/repeat_runner.h"
 #include "apps/runner/teach_runner.h"
@@ -25,9 +26,9 @@ using sensors::Sensor;
 using testing::SharedDataPath;
 
 constexpr double kWindowM = 40.0;  // a map vertex every ~10 m; >= 15 radar frames at 8 m/s
-// A lost lidar scan costs the repeat a search of seconds (8 s a frame on 2 loaded cores), so
-// the lidar repeat drives the first 14 m of the far window: ~17 frames at 8 m/s.
-constexpr double kLidarRepeatM = 14.0;
+// A lost lidar scan costs the repeat a search of seconds (8-12 s a frame on 2 loaded cores),
+// so the lidar repeat drives the first 8 m of the far window: ~10 frames at 8 m/s.
+constexpr double kLidarRepeatM = 8.0;
 
 std::unique_ptr<sim::SimulatedSequence> Window(double start_m, double length_m) {
   auto route = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
@@ -96,14 +97,24 @@ void ExpectNothingLocalized(const char* name, const map::PoseGraph& map, Sensor 
   REQUIRE_MESSAGE(config.ok(), config.error().message);
   auto r = runner::RunRepeat(repeat, map, *config);
   REQUIRE_MESSAGE(r.ok(), r.error().message);
-  std::map<std::string, int> statuses;
-  for (const auto& l : r->localizations) ++statuses[pipeline::LocalizationStatusName(l.status)];
+  std::map<std::string, std::pair<int, std::string>> statuses;  // count, first reason
+  for (const auto& l : r->localizations) {
+    auto& [n, reason] = statuses[pipeline::LocalizationStatusName(l.status)];
+    if (n++ == 0) reason = l.reason;
+  }
   fmt::print("{}: {} of {} frames localized ({:.0f} s)\n", name, r->num_localized, r->num_frames,
              SecondsSince(t0));
-  for (const auto& [status, n] : statuses) fmt::print("  {}: {}\n", status, n);
+  for (const auto& [status, count] : statuses)
+    fmt::print("  {}: {} (\"{}\")\n", status, count.first, count.second);
+  // What a scan reported as localized here showed the acceptance tests.
+  for (const auto& l : r->localizations)
+    if (l.localized())
+      fmt::print("  localized: matched {:.2f}, on structure {:.2f}, weakest sigma {:.3f} m, "
+                 "prior chi2 {:.2f}\n",
+                 l.matched_fraction, l.structure_matched_fraction, l.weakest_sigma_m, l.prior_chi2);
 
   REQUIRE(r->num_frames == repeat.FrameTimes(live).size());
-  CHECK(r->num_frames >= 12);
+  CHECK(r->num_frames >= (live == Sensor::kLidar ? 8u : 15u));
   CHECK(r->num_localized == 0);
   CHECK(r->estimates.empty());
   // Every frame has its status, and each says why it is not localized.

@@ -1,5 +1,6 @@
 #include "sensors/formats/float_cloud_bin.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -44,6 +45,9 @@ Result<boreas::LidarScan> ReadFloatCloudBin(const std::filesystem::path& path, i
   AssignPointTimesFromAzimuth(model, &scan);
   LidarModel unringed = model;
   unringed.num_rings = 0;  // the format stores no ring to check
+  // Bare float clouds keep their source's intensity scale (KITTI 0..1, an HDL-32E's byte,
+  // an Ouster's 16-bit signal in MulRan): bounded by the widest of them.
+  unringed.max_intensity = std::max(model.max_intensity, 65535.0);
   if (Status s = CheckLidarScan(scan, unringed, file); !s.ok()) return s.error();
   return scan;
 }
