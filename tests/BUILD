@@ -103,6 +103,7 @@ cc_test(
     srcs = ["radar_standstill_odometry_test.cc"],
     deps = [
         "//apps/runner:odometry_runner",
+        "//apps/runner:teach_runner",
         "//sim/route",
         "//sim/sequence",
         "//tests/support:shared_data",

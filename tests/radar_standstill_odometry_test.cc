@@ -10,6 +10,7 @@
 #include <string>
 
 #include "apps/runner/odometry_runner.h"
+#include "apps/runner/teach_runner.h"
 #include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
 #include "tests/support/shared_data.h"
@@ -73,6 +74,23 @@ TEST_CASE("radar odometry at a standstill reports the distance actually travelle
   const double odom_net = run->frames.back().T_r0.Inverse().Translation().norm();
   fmt::print("net displacement: truth {:.3f} m, odometry {:.3f} m\n", truth_net, odom_net);
   CHECK(std::abs(odom_net - truth_net) < 0.75);
+}
+
+// Issue 11: a radar map taught on a nearly stationary window claimed 7 vertices over 49 m.
+// The map's extent must be the distance driven: one vertex (a vertex every 10 m or 30 deg,
+// and the truth drives 4.25 m on a straight road).
+TEST_CASE("a radar map taught through a standstill holds the distance actually driven") {
+  const auto seq = Window(0.0, 5.0, false, true);
+  const double truth_m = TruthPathLength(*seq, sensors::Sensor::kRadar);
+  auto taught = runner::RunTeach(*seq, runner::TeachRunConfig::Radar());
+  REQUIRE_MESSAGE(taught.ok(), taught.error().message);
+  const map::PoseGraph& g = taught->graph;
+  double edges_m = 0.0;
+  for (const auto& e : g.edges()) edges_m += e.T_to_from.Translation().norm();
+  fmt::print("radar teach through the standstill: {} vertices, edges {:.3f} m, truth {:.3f} m\n",
+             g.num_vertices(), edges_m, truth_m);
+  CHECK(g.num_vertices() == 1);
+  CHECK(edges_m < truth_m + 0.5);
 }
 
 }  // namespace
