@@ -34,6 +34,11 @@ LocalizationConfig Common() {
   // largest figure above. (In the lidar snowstorm, the front 90 deg blind, a first localization
   // weakly pinned along the road started 0.5-0.65 m off and tracking held that for 30 s.)
   c.search_max_weakest_sigma_m = 0.1;
+  // Two search starts that converge half a metre or more apart and match about as well are
+  // two places the scan cannot tell apart. (At 1 m, the 1 km snowstorm repeat from 1000 m
+  // found basins 0.99 m apart, 89.5 % and 89.0 % matched, kept the wrong one and tracking
+  // held it for 26 s: 0.233 m longitudinal RMSE. With 0.5 m its first 60 scans: 0.0075 m.)
+  c.ambiguity_distance_m = 0.5;  // (the struct's default too)
   return c;
 }
 

@@ -86,7 +86,7 @@ struct LocalizationConfig {
   // stretch) several of them match about as well: a search result is accepted only when no
   // start that converged more than ambiguity_distance_m away matched within
   // ambiguity_margin of its matched fraction (tracking from a tight prior is not tested).
-  double ambiguity_distance_m = 1.0;
+  double ambiguity_distance_m = 0.5;
   double ambiguity_margin = 0.05;
   // What a search ranks its starts by (and the ambiguity test compares): the share of the
   // scan's points with a map point within this distance once converged; 0 ranks by the
