@@ -504,6 +504,9 @@ TEST_CASE("A failed save leaves no partial map and keeps the existing map intact
   Status s = SaveMap(MakeGraph(3), root / "file" / "map");
   REQUIRE(!s.ok());
   CHECK(Contains(s.error().message, "file"));
+  // The system's reason, not errno's stale "Success" (what an earlier version printed).
+  CHECK(Contains(s.error().message, "Not a directory"));
+  CHECK_FALSE(Contains(s.error().message, "Success"));
   CHECK(fs::is_regular_file(root / "file"));
 
   // An existing map, then a save that fails half-way: the last vertex's submap cannot be
