@@ -10,9 +10,8 @@ cc_test(
     srcs = ["simulated_odometry_test.cc"],
     deps = [
         "//apps/runner:simulated_odometry",
-        "//sim/route",
         "//sim/sequence",
-        "//tests/support:shared_data",
+        "//tests/support:simulated_window",
         "//third_party:doctest_main",
     ],
 )
@@ -105,9 +104,8 @@ cc_test(
     deps = [
         "//apps/runner:odometry_runner",
         "//apps/runner:teach_runner",
-        "//sim/route",
         "//sim/sequence",
-        "//tests/support:shared_data",
+        "//tests/support:simulated_window",
         "//third_party:doctest_main",
         "@fmt",
     ],
@@ -124,9 +122,8 @@ cc_test(
         "//apps/runner:repeat_runner",
         "//apps/runner:teach_runner",
         "//core/pipeline",
-        "//sim/route",
         "//sim/sequence",
-        "//tests/support:shared_data",
+        "//tests/support:simulated_window",
         "//third_party:doctest_main",
         "@fmt",
     ],

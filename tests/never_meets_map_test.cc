@@ -15,30 +15,18 @@
 #include "apps/runner/repeat_runner.h"
 #include "apps/runner/teach_runner.h"
 #include "core/pipeline/localizer.h"
-#include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
-#include "tests/support/shared_data.h"
+#include "tests/support/simulated_window.h"
 
 namespace whiteout {
 namespace {
 
 using sensors::Sensor;
-using testing::SharedDataPath;
 
 constexpr double kWindowM = 40.0;  // a map vertex every ~10 m; >= 15 radar frames at 8 m/s
 // A lost lidar scan costs the repeat a search of seconds (8-12 s a frame on 2 loaded cores),
 // so the lidar repeat drives the first 8 m of the far window: ~10 frames at 8 m/s.
 constexpr double kLidarRepeatM = 8.0;
-
-std::unique_ptr<sim::SimulatedSequence> Window(double start_m, double length_m) {
-  auto route = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
-                                    SharedDataPath("boreas-calib"), start_m, length_m);
-  REQUIRE_MESSAGE(route.ok(), route.error().message);
-  sim::SimulationOptions options;  // the world along the window's own streets
-  auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
-  REQUIRE_MESSAGE(seq.ok(), seq.error().message);
-  return std::move(*seq);
-}
 
 // The closest the two drives' lidar frames come to each other, horizontally.
 double ClosestApproachM(const sensors::Sequence& a, const sensors::Sequence& b) {
@@ -65,9 +53,9 @@ const Drives& Built() {
   static const Drives* drives = [] {
     auto* d = new Drives;
     const auto t0 = std::chrono::steady_clock::now();
-    d->teach = Window(250.0, kWindowM);
-    d->repeat = Window(4000.0, kWindowM);
-    d->lidar_repeat = Window(4000.0, kLidarRepeatM);
+    d->teach = testing::SimulatedWindow(250.0, kWindowM);
+    d->repeat = testing::SimulatedWindow(4000.0, kWindowM);
+    d->lidar_repeat = testing::SimulatedWindow(4000.0, kLidarRepeatM);
     const double apart_m = ClosestApproachM(*d->teach, *d->repeat);
     fmt::print("the repeat passes no closer than {:.0f} m to the map\n", apart_m);
     REQUIRE(apart_m > 2000.0);

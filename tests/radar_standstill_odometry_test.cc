@@ -11,14 +11,12 @@
 
 #include "apps/runner/odometry_runner.h"
 #include "apps/runner/teach_runner.h"
-#include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
-#include "tests/support/shared_data.h"
+#include "tests/support/simulated_window.h"
 
 namespace whiteout {
 namespace {
 
-using testing::SharedDataPath;
 
 // Path length of the sequence's ground truth and of an odometry run, frame to frame.
 double TruthPathLength(const sensors::Sequence& seq, sensors::Sensor sensor) {
@@ -38,22 +36,9 @@ double RunPathLength(const runner::OdometryRun& run) {
   return s;
 }
 
-std::unique_ptr<sim::SimulatedSequence> Window(double start_m, double length_m, bool lidar,
-                                               bool radar) {
-  auto route = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
-                                    SharedDataPath("boreas-calib"), start_m, length_m);
-  REQUIRE_MESSAGE(route.ok(), route.error().message);
-  sim::SimulationOptions options;
-  options.with_lidar = lidar;
-  options.with_radar = radar;
-  auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
-  REQUIRE_MESSAGE(seq.ok(), seq.error().message);
-  return std::move(*seq);
-}
-
 TEST_CASE("radar odometry at a standstill reports the distance actually travelled") {
   const double start_m = 0.0, length_m = 5.0;
-  const auto seq = Window(start_m, length_m, false, true);
+  const auto seq = testing::SimulatedWindow(start_m, length_m, false, true);
   const double truth_m = TruthPathLength(*seq, sensors::Sensor::kRadar);
   auto run = runner::RunOdometry(*seq, runner::OdometryRunConfig::Radar());
   REQUIRE_MESSAGE(run.ok(), run.error().message);
@@ -80,7 +65,7 @@ TEST_CASE("radar odometry at a standstill reports the distance actually travelle
 // The map's extent must be the distance driven: one vertex (a vertex every 10 m or 30 deg,
 // and the truth drives 4.25 m on a straight road).
 TEST_CASE("a radar map taught through a standstill holds the distance actually driven") {
-  const auto seq = Window(0.0, 5.0, false, true);
+  const auto seq = testing::SimulatedWindow(0.0, 5.0, false, true);
   const double truth_m = TruthPathLength(*seq, sensors::Sensor::kRadar);
   auto taught = runner::RunTeach(*seq, runner::TeachRunConfig::Radar());
   REQUIRE_MESSAGE(taught.ok(), taught.error().message);

@@ -2,31 +2,16 @@
 #include <fmt/core.h>
 
 #include "apps/runner/simulated_odometry.h"
-#include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
-#include "tests/support/shared_data.h"
+#include "tests/support/simulated_window.h"
 
 namespace whiteout {
 namespace {
 
-using testing::SharedDataPath;
-
-std::unique_ptr<sim::SimulatedSequence> ShortWindow(
-    bool lidar, bool radar, double start_m = 600.0, double length_m = 140.0,
-    const char* drive = "boreas-gt/boreas-2021-08-05-13-34") {
-  auto route = sim::LoadBoreasRoute(SharedDataPath(drive), SharedDataPath("boreas-calib"),
-                                    start_m, length_m);
-  REQUIRE_MESSAGE(route.ok(), route.error().message);
-  sim::SimulationOptions options;
-  options.with_lidar = lidar;
-  options.with_radar = radar;
-  auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
-  REQUIRE_MESSAGE(seq.ok(), seq.error().message);
-  return std::move(*seq);
-}
+using testing::SimulatedWindow;
 
 TEST_CASE("lidar odometry on a simulated window of the real drive drifts little") {
-  const auto seq = ShortWindow(true, false);
+  const auto seq = SimulatedWindow(600.0, 140.0, true, false);
   auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Lidar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
@@ -43,7 +28,7 @@ TEST_CASE("lidar odometry starting at 13 m/s on the second drive") {
   // The first sweeps move 1.3 m apart, beyond the running map's 1 m reach, and the street
   // is lined with facades parallel to it: with 10,000 best-scored features (nearly all road
   // and facade) this window drifted 158 %; with the paper's 20,000 it measures 0.02 %.
-  const auto seq = ShortWindow(true, false, 1000.0, 150.0, "boreas-gt/boreas-2021-09-02-11-42");
+  const auto seq = SimulatedWindow(1000.0, 150.0, true, false, "boreas-gt/boreas-2021-09-02-11-42");
   auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Lidar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
@@ -56,7 +41,7 @@ TEST_CASE("lidar odometry starting at 13 m/s on the second drive") {
 }
 
 TEST_CASE("radar odometry on a simulated window of the real drive drifts little") {
-  const auto seq = ShortWindow(false, true);
+  const auto seq = SimulatedWindow(600.0, 140.0, false, true);
   auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Radar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
@@ -76,7 +61,7 @@ TEST_CASE("radar odometry follows the real drive through a 34 s stop and the res
   // to 19 m/s. A prior too stiff to follow the restart, or a map filled with standstill
   // copies, leaves the odometry behind (27-34 % here); a lateral velocity frozen by the
   // prior at its value from before the stop makes it creep sideways (3.1 % / 1.4).
-  const auto seq = ShortWindow(false, true, 1290.0, 120.0);
+  const auto seq = SimulatedWindow(1290.0, 120.0, false, true);
   auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Radar());
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;

@@ -44,3 +44,17 @@ cc_library(
     hdrs = ["map_with_detour.h"],
     deps = ["//core/map"],
 )
+
+# A simulated window of a real drive (end-to-end tests).
+cc_library(
+    name = "simulated_window",
+    testonly = True,
+    srcs = ["simulated_window.cc"],
+    hdrs = ["simulated_window.h"],
+    deps = [
+        ":shared_data",
+        "//sim/route",
+        "//sim/sequence",
+        "@doctest",
+    ],
+)
