@@ -2,6 +2,7 @@
 //     [--crop]
 // whiteout eval localization --pred DIR --gt ROOT --ref SEQUENCE
 //     [--ref-sensor lidar|radar] [--test-sensor lidar|radar] [--dim 2|3] [--out FILE]
+//     [--errors FILE.csv]
 // The Boreas devkit's metrics: odometry drift (t_err %, r_err deg/100 m) and metric
 // localization RMSE (lateral, longitudinal, heading) for every <sequence>.txt in DIR
 // against ROOT/<sequence>.
@@ -103,6 +104,7 @@ int RunEvalLocalization(int argc, char** argv) {
       {"test-sensor", true, false, "sensor of the live frames: lidar (default) or radar"},
       {"dim", true, false, "3 (SE(3)) or 2 (SE(2)); default 2 when a radar is involved"},
       {"out", true, false, "also write the table: .csv, .md (Markdown) or text otherwise"},
+      {"errors", true, false, "also write every estimate's error (CSV, one row an estimate)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -142,6 +144,13 @@ int RunEvalLocalization(int argc, char** argv) {
     const std::filesystem::path path(*out);
     const Status written =
         WriteFileAtomically(path, eval::FormatLocalizationReport(*result, FormatOf(path)));
+    if (!written.ok()) {
+      fmt::print(stderr, "eval localization: {}\n", written.error().message);
+      return 1;
+    }
+  }
+  if (auto errors = args->Get("errors")) {
+    const Status written = WriteFileAtomically(*errors, eval::FormatEstimateErrors(*result));
     if (!written.ok()) {
       fmt::print(stderr, "eval localization: {}\n", written.error().message);
       return 1;

@@ -93,6 +93,7 @@ Result<LocalizationResult> EvaluateLocalizationSequence(
     const SE3 T_gt_s1_s2 = s1->T_enu_sensor.Inverse() * s2->T_enu_sensor;
     const LocalizationComponents c = LocalizationError(e.T_s1_s2, T_gt_s1_s2, T_applanix_s1);
     for (size_t k = 0; k < 6; ++k) sum_sq[k] += c[k] * c[k];
+    r.errors.push_back({e.t_test_us, e.t_ref_us, c});
     if (has_info) {
       const geometry::Vector6d xi = (e.T_s1_s2 * T_gt_s1_s2.Inverse()).Log();
       consistency_sum += xi.dot(*e.information * xi);

@@ -38,12 +38,20 @@ struct EnuPose {
 // Ground-truth poses as the devkit reads them; se2 drops z and rounds roll and pitch.
 std::vector<EnuPose> LocalizationGroundTruth(std::span<const boreas::PoseRecord> poses, bool se2);
 
+// One estimate's error, for per-frame plots and error files.
+struct EstimateError {
+  int64_t t_test_us = 0;
+  int64_t t_ref_us = 0;
+  LocalizationComponents error{};
+};
+
 struct LocalizationResult {
   std::string sequence;
   size_t num_estimates = 0;
   size_t num_test_frames = 0;   // ground-truth frames of the test sensor
   LocalizationComponents rmse{};  // lateral, longitudinal, vertical (m); roll, pitch, heading (deg)
   std::optional<double> consistency;
+  std::vector<EstimateError> errors;  // one per estimate, in file order
 };
 
 // Every estimate's t_test must be a stamp of gt_test and its t_ref one of gt_ref

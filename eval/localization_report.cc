@@ -63,4 +63,18 @@ std::string FormatLocalizationReport(const LocalizationBenchmarkResult& r, Repor
   return s;
 }
 
+std::string FormatEstimateErrors(const LocalizationBenchmarkResult& r) {
+  std::string s = "sequence,t_test_us,t_ref_us,lateral_m,longitudinal_m,vertical_m,roll_deg,"
+                  "pitch_deg,heading_deg\n";
+  auto out = std::back_inserter(s);
+  for (const auto& q : r.sequences) {
+    for (const auto& e : q.errors) {
+      fmt::format_to(out, "{},{},{},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f},{:.6f}\n", q.sequence,
+                     e.t_test_us, e.t_ref_us, e.error[0], e.error[1], e.error[2], e.error[3],
+                     e.error[4], e.error[5]);
+    }
+  }
+  return s;
+}
+
 }  // namespace whiteout::eval

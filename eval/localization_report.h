@@ -12,4 +12,8 @@ namespace whiteout::eval {
 std::string FormatLocalizationReport(const LocalizationBenchmarkResult& result,
                                      ReportFormat format);
 
+// Every estimate's error as CSV, one row an estimate: sequence, t_test_us, t_ref_us and the
+// six components (m, deg) as the devkit computes them, for plotting error against time.
+std::string FormatEstimateErrors(const LocalizationBenchmarkResult& result);
+
 }  // namespace whiteout::eval

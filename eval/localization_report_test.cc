@@ -29,5 +29,18 @@ TEST_CASE("the localization report shows RMSEs per sequence, the mean and consis
   CHECK(md.find("| **mean** | **0.032** | **0.039** | **0.042** | - |") != std::string::npos);
 }
 
+TEST_CASE("the estimate errors file has one row an estimate, in file order") {
+  LocalizationBenchmarkResult r;
+  LocalizationResult a;
+  a.sequence = "boreas-2021-09-02-11-42";
+  a.errors = {{100, 7, {0.01, -0.02, 0.0, 0.0, 0.0, 0.5}}, {200, 8, {-0.03, 0.04, 0, 0, 0, -1}}};
+  r.sequences = {a};
+  const std::string csv = FormatEstimateErrors(r);
+  CHECK(csv.rfind("sequence,t_test_us,t_ref_us,lateral_m,", 0) == 0);
+  CHECK(csv.find("boreas-2021-09-02-11-42,100,7,0.010000,-0.020000,0.000000,0.000000,0.000000,"
+                 "0.500000\nboreas-2021-09-02-11-42,200,8,-0.030000,0.040000,") !=
+        std::string::npos);
+}
+
 }  // namespace
 }  // namespace whiteout::eval

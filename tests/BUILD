@@ -128,3 +128,19 @@ cc_test(
         "@fmt",
     ],
 )
+
+# A whole `whiteout repeat --add-run` killed while it saves the grown map: the map is the
+# previous one or the grown one, byte for byte.
+cc_test(
+    name = "repeat_killed_test",
+    size = "medium",
+    srcs = ["repeat_killed_test.cc"],
+    data = ["//apps:whiteout"],
+    deps = [
+        "//core/map",
+        "//tests/support:shared_data",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)

@@ -72,9 +72,10 @@ for window in "${WINDOWS[@]}"; do
   drop_frames "$dir/teach/$tname"
   for weather in clear snowstorm; do
     case "$weather" in
+      # One sensor-noise seed for both: the two repeats differ by the weather recipe alone.
       clear) wargs=(--weather clear --season summer --seed 2) ;;
       snowstorm) wargs=(--weather snow:2.5 --block-lidar 2:90 --season winter --change-seed 7
-                        --seed 3) ;;
+                        --seed 2) ;;
     esac
     sdir="$dir/$weather"
     sim "$sdir" "$REPEAT" --follow "$TEACH" --start-m "$start" --length-m "$length" "${wargs[@]}"

@@ -59,7 +59,9 @@ Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3
   for (int iter = 0; iter < config.max_iterations; ++iter) {
     const AssociationGates& g = iter < config.first_num_steps ? config.initial_gates : config.gates;
     const float max_pair = static_cast<float>(g.max_pairing_dist_m);
-    const Accumulator acc = tbb::parallel_reduce(
+    // Deterministic: fixed chunks summed in a fixed tree, so that a localization (and a map
+    // grown from it) is the same, bit for bit, whatever the thread scheduling.
+    const Accumulator acc = tbb::parallel_deterministic_reduce(
         tbb::blocked_range<size_t>(0, source.size(), 512), Accumulator{},
         [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
           for (size_t j = range.begin(); j != range.end(); ++j) {
