@@ -84,10 +84,10 @@ cc_test(
     deps = [
         "//apps/runner:repeat_runner",
         "//apps/runner:teach_runner",
-        "//eval:localization_metric",
         "//sim/route",
         "//sim/sequence",
         "//tests/support:map_with_detour",
+        "//tests/support:recovery_check",
         "//tests/support:shared_data",
         "//tests/support:silent_sequence",
         "//third_party:doctest_main",

@@ -7,18 +7,15 @@
 #include <doctest/doctest.h>
 #include <fmt/core.h>
 
-#include <cmath>
-#include <map>
 #include <memory>
 #include <vector>
-#include <string>
 
 #include "apps/runner/repeat_runner.h"
 #include "apps/runner/teach_runner.h"
-#include "eval/localization_metric.h"
 #include "sim/route/route.h"
 #include "sim/sequence/simulated_sequence.h"
 #include "tests/support/map_with_detour.h"
+#include "tests/support/recovery_check.h"
 #include "tests/support/shared_data.h"
 #include "tests/support/silent_sequence.h"
 
@@ -65,65 +62,17 @@ const Fixture& Taught() {
 
 // The repeat drive along the teach path from `skip_m` metres into it.
 std::unique_ptr<sim::SimulatedSequence> RepeatDrive(const Fixture& f, double skip_m) {
-  std::vector<Eigen::Vector3d> path;
-  double along = 0.0;
-  for (size_t i = 0; i < f.teach_path.size(); ++i) {
-    if (i > 0) along += (f.teach_path[i] - f.teach_path[i - 1]).norm();
-    if (along >= skip_m) path.push_back(f.teach_path[i]);
-  }
-  auto route = sim::CropRouteAlong(f.second, path, 5.0);
-  REQUIRE_MESSAGE(route.ok(), route.error().message);
-  auto r = sim::SimulatedSequence::Create(std::move(*route), f.options);
+  auto r = sim::SimulatedSequence::Create(
+      testing::RouteAlongTeach(f.second, f.teach_path, skip_m), f.options);
   REQUIRE_MESSAGE(r.ok(), r.error().message);
   return std::move(*r);
 }
 
-struct Outcome {
-  int wrong = 0;                 // localized but beyond 1 m or 2 deg
-  int64_t first_after_us = -1;   // first localized stamp at or after `from_us`
-  size_t localized_after = 0, frames_after = 0;
-};
-
-// Every estimate against the truth; what happened from `from_us` on.
-Outcome Check(const Fixture& f, const sensors::Sequence& live, const runner::RepeatResult& result,
-              int64_t from_us, const char* what) {
-  const auto gt_test = eval::LocalizationGroundTruth(live.GroundTruth(Sensor::kRadar), true);
-  const auto gt_ref = eval::LocalizationGroundTruth(f.teach->GroundTruth(Sensor::kRadar), true);
-  std::map<int64_t, geometry::SE3> test_at, ref_at;
-  for (const auto& p : gt_test) test_at[p.t_us] = p.T_enu_sensor;
-  for (const auto& p : gt_ref) ref_at[p.t_us] = p.T_enu_sensor;
-  const auto& calib = f.teach->Calibration();
-  const geometry::SE3 T_applanix_radar = calib.T_applanix_lidar * calib.T_radar_lidar.Inverse();
-  Outcome o;
-  double worst_m = 0.0, worst_deg = 0.0;
-  for (const auto& e : result.estimates) {
-    REQUIRE(test_at.count(e.t_test_us));
-    REQUIRE(ref_at.count(e.t_ref_us));
-    const geometry::SE3 T_gt = ref_at[e.t_ref_us].Inverse() * test_at[e.t_test_us];
-    const auto err = eval::LocalizationError(e.T_s1_s2, T_gt, T_applanix_radar);
-    const double horizontal_m = std::hypot(err[0], err[1]);
-    worst_m = std::max(worst_m, horizontal_m);
-    worst_deg = std::max(worst_deg, std::abs(err[5]));
-    if (horizontal_m > 1.0 || std::abs(err[5]) > 2.0) {
-      if (o.wrong < 5)
-        fmt::print("  wrong at {:+.2f} s: {:.2f} m, {:.2f} deg\n",
-                   1e-6 * static_cast<double>(e.t_test_us - from_us), horizontal_m, err[5]);
-      ++o.wrong;
-    }
-    if (e.t_test_us >= from_us) {
-      ++o.localized_after;
-      if (o.first_after_us < 0) o.first_after_us = e.t_test_us;
-    }
-  }
-  for (int64_t stamp : live.FrameTimes(Sensor::kRadar)) o.frames_after += stamp >= from_us;
-  std::map<std::string, int> statuses;
-  for (const auto& l : result.localizations) ++statuses[pipeline::LocalizationStatusName(l.status)];
-  fmt::print("{}: {} of {} frames localized, {} of {} from the event on; first {:.2f} s after; "
-             "worst {:.3f} m / {:.3f} deg; {} beyond 1 m or 2 deg\n",
-             what, result.num_localized, result.num_frames, o.localized_after, o.frames_after,
-             1e-6 * static_cast<double>(o.first_after_us - from_us), worst_m, worst_deg, o.wrong);
-  for (const auto& [name, n] : statuses) fmt::print("  {}: {}\n", name, n);
-  return o;
+testing::RecoveryOutcome Check(const Fixture& f, const sensors::Sequence& live,
+                               const runner::RepeatResult& result, int64_t from_us,
+                               const char* what) {
+  return testing::CheckRecovery(*f.teach, Sensor::kRadar, live, Sensor::kRadar, result, from_us,
+                                what);
 }
 
 TEST_CASE("radar-to-radar: the radar silent for 30 s mid-route, then the repeat finds the map") {
@@ -137,7 +86,7 @@ TEST_CASE("radar-to-radar: the radar silent for 30 s mid-route, then the repeat 
   REQUIRE(config.ok());
   auto result = runner::RunRepeat(live, f.map, *config);
   REQUIRE_MESSAGE(result.ok(), result.error().message);
-  const Outcome o = Check(f, live, *result, to_us, "radar silent 30 s");
+  const auto o = Check(f, live, *result, to_us, "radar silent 30 s");
   size_t before = 0;
   for (const auto& e : result->estimates) before += e.t_test_us < from_us;
   CHECK(before > 0);
@@ -155,7 +104,7 @@ TEST_CASE("radar-to-radar: the drive starts 30 m from where the prior says") {
   REQUIRE(config.ok());
   auto result = runner::RunRepeat(*live, f.map, *config);
   REQUIRE_MESSAGE(result.ok(), result.error().message);
-  const Outcome o = Check(f, *live, *result, live->FrameTimes(Sensor::kRadar).front(),
+  const auto o = Check(f, *live, *result, live->FrameTimes(Sensor::kRadar).front(),
                           "radar start 30 m off");
   CHECK(o.wrong == 0);
   REQUIRE(o.first_after_us >= 0);
@@ -188,7 +137,7 @@ TEST_CASE("radar-to-radar: the repeat leaves the taught route for 220 m and rejo
   REQUIRE_MESSAGE(result.ok(), result.error().message);
   fmt::print("detour: {:.0f} m of the route without a vertex; {}\n", detour->gap_m,
              result->lost.Describe());
-  const Outcome o = Check(f, *live, *result, back_us, "radar, 220 m off the taught route");
+  const auto o = Check(f, *live, *result, back_us, "radar, 220 m off the taught route");
   // Off the route the repeat must say it is lost: no vertex near, not localized.
   size_t no_vertex_near = 0;
   for (const auto& l : result->localizations)

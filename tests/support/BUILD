@@ -58,3 +58,20 @@ cc_library(
         "@doctest",
     ],
 )
+
+# What loss-and-recovery tests check: no localized estimate beyond 1 m / 2 deg, and when
+# localization came back after the event.
+cc_library(
+    name = "recovery_check",
+    testonly = True,
+    srcs = ["recovery_check.cc"],
+    hdrs = ["recovery_check.h"],
+    deps = [
+        "//apps/runner:repeat_runner",
+        "//eval:localization_metric",
+        "//sensors/sequence",
+        "//sim/route",
+        "@doctest",
+        "@fmt",
+    ],
+)
