@@ -5,7 +5,7 @@
 //              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 //              [--lidar alpha-prime|hdl32] [--radar cir304|cts350x]
 //              [--gt-error] [--calib-error] [--time-offset-ms MS] [--far-scene] [--mixed-pixels]
-//              [--realism]
+//              [--traffic] [--realism]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
@@ -89,8 +89,12 @@ int RunSimCommand(int argc, char** argv) {
                                   "radar returns"},
       {"mixed-pixels", false, false, "lidar echoes straddling a depth edge closer than the pulse "
                                      "merge at an intermediate range"},
+      {"traffic", false, false, "cars both ways in the travel lanes, pedestrians and cyclists on the "
+                                "sidewalks, seen at each ray's time (radar with their Doppler); "
+                                "parked cars drawn per drive from --seed"},
       {"realism", false, false, "all realism effects on: --gt-error --calib-error --far-scene "
-                                "--mixed-pixels --time-offset-ms 1 (an explicit --time-offset-ms wins)"},
+                                "--mixed-pixels --traffic --time-offset-ms 1 (an explicit "
+                                "--time-offset-ms wins)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -156,6 +160,7 @@ int RunSimCommand(int argc, char** argv) {
   options.ground_truth_error = realism || args->Has("gt-error");
   options.calibration_error = realism || args->Has("calib-error");
   options.far_scene = realism || args->Has("far-scene");
+  options.traffic = realism || args->Has("traffic");
   auto offset_ms = args->GetDouble("time-offset-ms", realism ? kRealismTimeOffsetMs : 0.0);
   if (!offset_ms) return fail(offset_ms.error().message, 2);
   if (std::abs(*offset_ms) > 1000)

@@ -12,6 +12,7 @@
 #include "sim/lidar/alpha_prime.h"
 #include "sim/world/materials.h"
 #include "sim/world/random.h"
+#include "sim/world/sweep_scene.h"
 
 namespace whiteout::sim {
 
@@ -64,8 +65,9 @@ Status ValidateLidarConfig(const LidarConfig& c) {
   return Ok{};
 }
 
-LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config)
+LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config, const Traffic* traffic)
     : world_(world),
+      traffic_(traffic),
       config_(config),
       valid_(ValidateLidarConfig(config).ok()),
       detection_power_(0.1 / (config.range_at_10_percent_m * config.range_at_10_percent_m)),
@@ -113,6 +115,9 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     O[static_cast<size_t>(k)] = T.Translation().cast<float>();
     blocked[static_cast<size_t>(k)] = LidarAzimuthBlocked(config_.weather, FiringAzimuthRad(k));
   }
+  // The moving objects over the sweep, each firing meeting them at its own time.
+  const SweepScene scene(world_, traffic_, t_mid + FiringTimeOffsetS(0), t_mid + FiringTimeOffsetS(n_fire - 1),
+                         O[static_cast<size_t>(n_fire / 2)].cast<double>(), config_.max_range_m);
   std::vector<boreas::LidarPoint> slots(static_cast<size_t>(n_fire) * kLasers);
   std::vector<uint8_t> state(slots.size(), 0);  // 0 none, 1 + LidarEchoSource
 
@@ -141,7 +146,8 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             Rk * Eigen::Vector3f(cos_elev_[static_cast<size_t>(l)] * ca,
                                  cos_elev_[static_cast<size_t>(l)] * sa, sin_elev_[static_cast<size_t>(l)]);
       }
-      world_.FirstHitPacket(o, dirs, min_range, max_range, first);
+      const double t_abs = t_mid + FiringTimeOffsetS(k);
+      scene.FirstHitPacket(o, dirs, min_range, max_range, t_abs, first);
       for (int l = 0; l < kLasers; ++l) {
         Rng rng(HashSeed({seed, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
         const Eigen::Vector3f d_s(cos_elev_[static_cast<size_t>(l)] * ca,
@@ -152,7 +158,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
         std::optional<SurfaceHit> hit = first[static_cast<size_t>(l)];
         float near_m = min_range;
         for (int pass = 0; pass < 8; ++pass) {
-          if (pass > 0) hit = world_.FirstHit(o, d, near_m, max_range);
+          if (pass > 0) hit = scene.FirstHit(o, d, near_m, max_range, t_abs);
           if (!hit) break;
           const float tx = world_.material(hit->material_id).lidar_transmission;
           if (tx > 0 && rng.Uniform() < tx) {

@@ -12,6 +12,7 @@
 #include "sensors/boreas/lidar_scan.h"
 #include "sim/weather/lidar_weather.h"
 #include "sim/weather/weather.h"
+#include "sim/world/traffic.h"
 #include "sim/world/world.h"
 
 namespace whiteout::sim {
@@ -61,8 +62,9 @@ enum class LidarEchoSource : uint8_t { kSurface = 0, kParticle = 1, kFog = 2 };
 
 class LidarSimulator {
  public:
-  // `world` must outlive the simulator.
-  LidarSimulator(const World& world, const LidarConfig& config);
+  // `world` (and `traffic`, if any: the moving objects, cast at each firing's time) must
+  // outlive the simulator.
+  LidarSimulator(const World& world, const LidarConfig& config, const Traffic* traffic = nullptr);
 
   const LidarConfig& config() const { return config_; }
   double detection_power() const { return detection_power_; }
@@ -86,6 +88,7 @@ class LidarSimulator {
   void MixEdges(std::vector<boreas::LidarPoint>& slots, const std::vector<uint8_t>& state,
                 uint64_t seed) const;
   const World& world_;
+  const Traffic* traffic_;
   LidarConfig config_;
   bool valid_;
   double detection_power_;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <span>
 
 namespace whiteout::sim {
@@ -17,6 +18,9 @@ struct RadarHit {
   // for surfaces that do not reflect specularly; unit normal facing the ray's origin.
   float permittivity = 0;
   Eigen::Vector3f normal = Eigen::Vector3f::Zero();
+  // The surface's velocity (scene frame): a moving target's Doppler follows the relative
+  // radial velocity.
+  Eigen::Vector3f velocity = Eigen::Vector3f::Zero();
 };
 
 class RadarScene {
@@ -26,6 +30,13 @@ class RadarScene {
   // in increasing range; returns how many were written. Must be thread-safe.
   virtual int Trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit, float far_m,
                     std::span<RadarHit> out) const = 0;
+  // The same at time t_us (the azimuth's time): scenes with moving objects place them
+  // there; a static scene ignores it.
+  virtual int TraceAt(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit, float far_m,
+                      int64_t t_us, std::span<RadarHit> out) const {
+    (void)t_us;
+    return Trace(origin, dir_unit, far_m, out);
+  }
 };
 
 }  // namespace whiteout::sim

@@ -32,7 +32,7 @@ uint64_t AzimuthSalt(uint64_t salt, int64_t stamp_us, int azimuth) {
 // deposited at the mirrored path's range.
 void Mirror(const RadarConfig& c, const RadarScene& scene, const Eigen::Vector3f& origin,
                            const Eigen::Vector3f& dir, const RadarHit& facade, double weight,
-                           double shift, float max_range, internal::ExpStream* expo,
+                           double shift, float max_range, int64_t t_us, internal::ExpStream* expo,
                            const std::function<void(double, double)>& deposit) {
   const double cos_i = std::clamp(double(facade.cos_incidence), 0.0, 1.0);
   const double sin2 = 1.0 - cos_i * cos_i;
@@ -49,7 +49,7 @@ void Mirror(const RadarConfig& c, const RadarScene& scene, const Eigen::Vector3f
   const Eigen::Vector3f d2 = (dir - 2.0f * dir.dot(n) * n).normalized();
   const Eigen::Vector3f p = origin + dir * R1 + d2 * 0.05f;
   std::array<RadarHit, 1> hit;
-  if (scene.Trace(p, d2, max_range - R1, std::span<RadarHit>(hit.data(), 1)) < 1) return;
+  if (scene.TraceAt(p, d2, max_range - R1, t_us, std::span<RadarHit>(hit.data(), 1)) < 1) return;
   const double R = R1 + 0.05 + std::max(0.5, double(hit[0].range_m));
   const double cos_k = std::pow(std::max(0.0f, hit[0].cos_incidence), c.incidence_exponent);
   const double patch = c.extended_surfaces ? 1.0 / std::max(0.05f, hit[0].cos_incidence) : 1.0;
@@ -202,14 +202,19 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
       const int max_hits = std::min<int>(c.max_hits_per_ray, int(hits.size()));
       for (int r = 0; r < n_rays; ++r) {
         const Eigen::Vector3f d = dirs[r].cast<float>();
-        const int n = scene.Trace(origin, d, max_range, std::span<RadarHit>(hits.data(), max_hits));
+        const int n = scene.TraceAt(origin, d, max_range, scan.azimuth_times_us[a],
+                                    std::span<RadarHit>(hits.data(), max_hits));
         if (n <= 0) continue;
         const double w = weights[r] / wsum;
         // Doppler: the range shift follows the sensor's velocity toward the target.
-        const double shift = c.doppler_beta_s * m.velocity_scene.dot(dirs[r]);
+        const double sensor_shift = c.doppler_beta_s * m.velocity_scene.dot(dirs[r]);
         double through = 1.0;  // two-way transmission of the surfaces in front
         for (int h = 0; h < n; ++h) {
           const RadarHit& hit = hits[h];
+          // A moving target: the relative radial velocity (closing speed) sets the shift.
+          const double shift = hit.velocity.isZero()
+                                   ? sensor_shift
+                                   : sensor_shift - c.doppler_beta_s * hit.velocity.cast<double>().dot(dirs[r]);
           const double R = std::max(0.5, double(hit.range_m));
           const double cos_k = c.incidence_exponent == 1.0
                                    ? hit.cos_incidence
@@ -226,7 +231,8 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
           deposit(sig, R + shift, p);
           if (p > ghost_min) deposit(sig, 2.0 * R + shift, p * ghost_gain);
           if (h == 0 && c.facade_multipath && hit.permittivity > 0)
-            Mirror(c, scene, origin, d, hit, w, shift, max_range, &expo, [&](double r, double pw) {
+            Mirror(c, scene, origin, d, hit, w, shift, max_range, scan.azimuth_times_us[a], &expo,
+                   [&](double r, double pw) {
               deposit(sig, r, pw);
             });
           if (through < 1e-4) break;

@@ -22,15 +22,16 @@ float Permittivity(int material_id) {
 
 }  // namespace
 
-int WorldRadarScene::Trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit,
-                           float far_m, std::span<RadarHit> out) const {
-  std::array<SurfaceHit, 16> hits;
-  const size_t want = std::min(out.size(), hits.size());
-  const int n = world_.AllHits(origin, dir_unit, far_m, std::span<SurfaceHit>(hits.data(), want));
+int WorldRadarScene::Convert(std::span<const SurfaceHit> hits, std::span<RadarHit> out) const {
+  const int n = int(std::min(hits.size(), out.size()));
   for (int i = 0; i < n; ++i) {
     const Material& m = world_.material(hits[i].material_id);
     out[i] = RadarHit{float(hits[i].range_m), float(hits[i].cos_incidence), m.radar_reflectivity,
                       m.radar_transmission};
+    if (hits[i].geometry_id == kMovingObject) {
+      out[i].velocity = hits[i].velocity_local;
+      continue;
+    }
     // Only facades: the road's concrete strips are seen at grazing angles the ray model
     // already covers with its ground bounce.
     if (world_.objects()[hits[i].geometry_id].kind == ObjectKind::kBuilding) {
@@ -39,6 +40,24 @@ int WorldRadarScene::Trace(const Eigen::Vector3f& origin, const Eigen::Vector3f&
     }
   }
   return n;
+}
+
+int WorldRadarScene::Trace(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit,
+                           float far_m, std::span<RadarHit> out) const {
+  std::array<SurfaceHit, 16> hits;
+  const size_t want = std::min(out.size(), hits.size());
+  const int n = world_.AllHits(origin, dir_unit, far_m, std::span<SurfaceHit>(hits.data(), want));
+  return Convert(std::span<const SurfaceHit>(hits.data(), size_t(n)), out);
+}
+
+int WorldRadarScene::TraceAt(const Eigen::Vector3f& origin, const Eigen::Vector3f& dir_unit,
+                             float far_m, int64_t t_us, std::span<RadarHit> out) const {
+  if (!sweep_) return Trace(origin, dir_unit, far_m, out);
+  std::array<SurfaceHit, 16> hits;
+  const size_t want = std::min(out.size(), hits.size());
+  const int n = sweep_->AllHits(origin, dir_unit, far_m, double(t_us + time_offset_us_) * 1e-6,
+                                std::span<SurfaceHit>(hits.data(), want));
+  return Convert(std::span<const SurfaceHit>(hits.data(), size_t(n)), out);
 }
 
 }  // namespace whiteout::sim

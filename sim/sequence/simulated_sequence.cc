@@ -62,6 +62,7 @@ Result<std::unique_ptr<SimulatedSequence>> SimulatedSequence::Create(
   wc.seed = options.world_seed;
   wc.season = options.season;
   wc.change_seed = options.change_seed;
+  if (options.traffic) wc.parked_car_seed = Mix(options.seed ^ 0x5041524bull);
   // The ground truth as written: the perturbed calibration composed with the perturbed
   // applanix trajectory (T_enu_applanix_est * T_applanix_lidar_est, as the real lidar
   // poses are made), evaluated on the true motion.
@@ -91,11 +92,23 @@ Result<std::unique_ptr<SimulatedSequence>> SimulatedSequence::Create(
   auto world = World::Build(wc);
   if (!world) return Error{"simulated sequence " + r.name + ": " + world.error().message};
   seq->world_ = std::move(*world);
+  if (options.traffic) {
+    // The drive's own lidar path (every 0.1 s) is what its lane's cars queue around.
+    const geometry::SE3 T_local_enu = seq->T_local_enu();
+    std::vector<EgoSample> ego;
+    for (int64_t t = r.trajectory.begin_us(); t <= r.trajectory.end_us(); t += 100000)
+      ego.push_back({t * 1e-6, T_local_enu * r.trajectory.LidarStateAt(t).T_enu_sensor.Translation()});
+    auto traffic = Traffic::Generate(*seq->world_, options.traffic_config, ego,
+                                     r.trajectory.begin_us() * 1e-6, r.trajectory.end_us() * 1e-6,
+                                     Mix(options.seed ^ 0x54524146ull));
+    if (!traffic) return Error{"simulated sequence " + r.name + ": " + traffic.error().message};
+    seq->traffic_ = std::move(*traffic);
+  }
 
   if (options.with_lidar) {
     LidarConfig lc = options.lidar;
     lc.weather = options.weather;
-    seq->lidar_ = std::make_unique<LidarSimulator>(*seq->world_, lc);
+    seq->lidar_ = std::make_unique<LidarSimulator>(*seq->world_, lc, seq->traffic_.get());
     seq->lidar_times_ = r.lidar_times_us;
     for (int64_t t : seq->lidar_times_)
       seq->lidar_gt_.push_back(written_record(t, geometry::SE3()));
@@ -163,7 +176,15 @@ Result<boreas::RadarScan> SimulatedSequence::Radar(size_t index) const {
         (options_.motion_distortion ? t_us : stamp) + options_.radar_time_offset_us, T_lidar_radar);
     return RadarMotion{T_local_enu * s.T_enu_sensor, s.velocity_enu};
   };
-  return radar_->Simulate(*radar_scene_, motion, stamp, FrameSeed(kRadarSalt, stamp), radar_weather_);
+  if (!traffic_)
+    return radar_->Simulate(*radar_scene_, motion, stamp, FrameSeed(kRadarSalt, stamp), radar_weather_);
+  // The moving objects over this sweep, within the radar's range of its middle.
+  const int64_t t0 = radar_->AzimuthTimeUs(stamp, 0) + options_.radar_time_offset_us;
+  const int64_t t1 = radar_->AzimuthTimeUs(stamp, options_.radar.num_azimuths - 1) + options_.radar_time_offset_us;
+  const SweepScene sweep(*world_, traffic_.get(), t0 * 1e-6, t1 * 1e-6,
+                         motion(stamp).T_scene_radar.Translation(), radar_->config().MaxRangeM());
+  const WorldRadarScene scene(sweep, options_.radar_time_offset_us);
+  return radar_->Simulate(scene, motion, stamp, FrameSeed(kRadarSalt, stamp), radar_weather_);
 }
 
 }  // namespace whiteout::sim

@@ -18,6 +18,7 @@
 #include "sim/route/route.h"
 #include "sim/sequence/ground_truth_error.h"
 #include "sim/weather/weather.h"
+#include "sim/world/traffic.h"
 #include "sim/world/world.h"
 
 namespace whiteout::sim {
@@ -59,6 +60,12 @@ struct SimulationOptions {
   // (RadarConfig::extended_surfaces) and multipath off facades (facade_multipath).
   bool far_scene = false;
   double far_scene_m = 200.0;  // the Navtech CIR304-H / CTS350-X instrumented range
+  // A street that moves (off by default): cars both ways in the travel lanes (the drive's
+  // own lane queueing with it), pedestrians and cyclists on the sidewalks, seen by both
+  // sensors at each ray's time (radar with their Doppler), all drawn from `seed`; the
+  // parked cars are also drawn from `seed` (each drive its own).
+  bool traffic = false;
+  TrafficConfig traffic_config;
 };
 
 class SimulatedSequence final : public sensors::Sequence {
@@ -76,6 +83,7 @@ class SimulatedSequence final : public sensors::Sequence {
 
   const Route& route() const { return route_; }
   const World& world() const { return *world_; }
+  const Traffic* traffic() const { return traffic_.get(); }
   const SimulationOptions& options() const { return options_; }
   // T_local_enu: the World's float frame relative to ENU.
   geometry::SE3 T_local_enu() const;
@@ -87,6 +95,7 @@ class SimulatedSequence final : public sensors::Sequence {
   Route route_;
   SimulationOptions options_;
   std::unique_ptr<World> world_;
+  std::unique_ptr<Traffic> traffic_;
   std::unique_ptr<LidarSimulator> lidar_;
   std::unique_ptr<RadarSimulator> radar_;
   std::unique_ptr<WorldRadarScene> radar_scene_;

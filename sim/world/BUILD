@@ -23,7 +23,16 @@ cc_library(
 
 cc_library(
     name = "world",
-    srcs = ["world.cc"],
+    srcs = [
+        "sweep_scene.cc",
+        "traffic.cc",
+        "traffic_geometry.h",
+        "world.cc",
+    ],
+    hdrs = [
+        "sweep_scene.h",
+        "traffic.h",
+    ],
     deps = [
         ":random",
         ":world_types",
@@ -48,6 +57,15 @@ cc_binary(
 cc_test(
     name = "world_test",
     srcs = ["world_test.cc"],
+    deps = [
+        ":world",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_test(
+    name = "traffic_test",
+    srcs = ["traffic_test.cc"],
     deps = [
         ":world",
         "//third_party:doctest_main",

@@ -27,6 +27,16 @@ const std::vector<MaterialEntry>& MaterialTable() {
       {"car_mid", {0.25f, 1.00f, 0.0f, 0.0f}},
       {"car_light", {0.60f, 1.00f, 0.0f, 0.0f}},
       {"container", {0.40f, 1.00f, 0.0f, 0.0f}},
+      // Traffic. Radar: at 77 GHz a pedestrian's RCS is about -8 dBsm (Yamada et al. 2005,
+      // "Radar cross section for pedestrian in 76 GHz band"), a car's 10-20 dBsm (Kamel et
+      // al. 2017, W-band RCS measurements), a cyclist's -5..+5 dBsm (Belgiovane and Chen
+      // 2017, "Bicycles and human riders backscattering at 77 GHz"). With a car's metal at
+      // 1.0 over its ~2.5 m^2 front, a pedestrian's 0.85 m^2 at 0.05 is -18 dB below it,
+      // the bicycle's frame and wheels about -10 dB. Lidar: clothing 0.1-0.5 at 905 nm
+      // (dark to light fabric), 0.3; a spoked wheel lets ~80 % of beams through.
+      {"clothing", {0.30f, 0.05f, 0.0f, 0.0f}},
+      {"bicycle", {0.30f, 0.40f, 0.0f, 0.0f}},
+      {"spoked_wheel", {0.30f, 0.40f, 0.6f, 0.8f}},
   };
   return table;
 }

@@ -29,6 +29,9 @@ enum MaterialId : int {
   kMatCarMid,
   kMatCarLight,
   kMatContainer,
+  kMatClothing,      // pedestrians and cyclists (sim/world/traffic)
+  kMatBicycle,
+  kMatSpokedWheel,
   kNumMaterials,
 };
 

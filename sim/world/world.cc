@@ -129,6 +129,33 @@ const std::string& World::material_name(int material_id) const {
 const std::vector<WorldObject>& World::objects() const { return impl_->objects; }
 size_t World::num_triangles() const { return impl_->num_triangles; }
 
+double World::road_length_m() const { return impl_->route->length_m(); }
+
+RoadFrame World::RoadAt(double s_m) const {
+  const internal::RouteSample r = impl_->route->At(s_m);
+  return RoadFrame{r.p, r.t, r.n, r.ground_z};
+}
+
+std::optional<double> World::RoadArcLength(const Eigen::Vector2d& p, double max_m) const {
+  const auto& S = impl_->route->samples();
+  const internal::RouteFrame::Nearest nn = impl_->route->NearestSample(p, max_m + impl_->route->spacing_m());
+  if (nn.index < 0) return std::nullopt;
+  double best_d = 1e300, best_s = S[static_cast<size_t>(nn.index)].s;
+  for (int j : {nn.index - 1, nn.index}) {
+    if (j < 0 || j + 1 >= static_cast<int>(S.size())) continue;
+    const Eigen::Vector2d a = S[static_cast<size_t>(j)].p, ab = S[static_cast<size_t>(j + 1)].p - a;
+    const double l2 = ab.squaredNorm();
+    const double t = l2 > 0 ? std::clamp((p - a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+    const double d = (a + t * ab - p).norm();
+    if (d < best_d) {
+      best_d = d;
+      best_s = S[static_cast<size_t>(j)].s + t * (S[static_cast<size_t>(j + 1)].s - S[static_cast<size_t>(j)].s);
+    }
+  }
+  if (best_d > max_m) return std::nullopt;
+  return best_s;
+}
+
 std::optional<SurfaceHit> World::FirstHit(const Eigen::Vector3f& origin_local,
                                           const Eigen::Vector3f& dir_unit, float near_m,
                                           float far_m) const {

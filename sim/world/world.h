@@ -30,6 +30,22 @@ struct SurfaceHit {
   unsigned geometry_id;  // which object (for tests / debugging): index into World::objects()
   // Added member: unit surface normal (local frame), turned to face the ray's origin.
   Eigen::Vector3f normal_local = Eigen::Vector3f::UnitZ();
+  // A moving object's hit (sim/world/traffic): its index in Traffic::agents(), else -1
+  // (geometry_id is then kMovingObject), and the surface's velocity in the local frame.
+  int agent = -1;
+  Eigen::Vector3f velocity_local = Eigen::Vector3f::Zero();
+};
+
+// geometry_id of a hit on a moving object (not in World::objects()).
+inline constexpr unsigned kMovingObject = 0xFFFFFFFFu;
+
+// The road the world is built along at arc length s: its centerline point, unit tangent
+// and left normal (local frame, horizontal), and the road surface height.
+struct RoadFrame {
+  Eigen::Vector2d point;
+  Eigen::Vector2d tangent;
+  Eigen::Vector2d left;
+  double ground_z = 0;
 };
 
 // What kind of thing an object is (tests and debugging; materials carry the physics).
@@ -76,6 +92,9 @@ struct WorldConfig {
   // > 0: the blocks behind the first row of buildings (parallel streets, lot rows,
   // tree lines) and the terrain out to this distance from the route; 0: the corridor only.
   double hinterland_m = 0.0;
+  // != 0: the parked cars are drawn from it (each drive its own, as on a real street)
+  // instead of from change_seed; 0: as before.
+  uint64_t parked_car_seed = 0;
   std::vector<BoxSpec> extra_boxes;
 };
 
@@ -108,6 +127,11 @@ class World {
   const std::string& material_name(int material_id) const;
   const std::vector<WorldObject>& objects() const;
   size_t num_triangles() const;
+  // The road (the route's street): its length, the frame at arc length s (clamped), and
+  // the arc length of the road point nearest p within max_m (nullopt if none).
+  double road_length_m() const;
+  RoadFrame RoadAt(double s_m) const;
+  std::optional<double> RoadArcLength(const Eigen::Vector2d& p_local, double max_m) const;
 
   struct Impl;
 

@@ -493,7 +493,9 @@ class LayoutBuilder {
 
   // ---- parked cars in the parking lanes (redrawn for every change seed) ----
   void ParkedCars(int side) {
-    Rng rng(HashSeed({config_.seed, config_.change_seed, kStreamCars, side_key(side)}));
+    Rng rng(config_.parked_car_seed != 0
+                ? HashSeed({config_.seed, config_.parked_car_seed, kStreamCars, side_key(side), 0x5041524bu})
+                : HashSeed({config_.seed, config_.change_seed, kStreamCars, side_key(side)}));
     const double curb = CurbM(side);
     double s = rng.Uniform(0, 6);
     while (s < route_.length_m()) {
