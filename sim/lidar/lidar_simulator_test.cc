@@ -12,6 +12,7 @@
 
 #include "sim/lidar/alpha_prime.h"
 #include "sim/world/materials.h"
+#include "sim/world/traffic.h"
 
 namespace whiteout::sim {
 namespace {
@@ -342,6 +343,59 @@ TEST_CASE("mixed pixels: a panel 0.3 m in front of a wall leaves points between 
   CHECK(on < 0.2 * on_all);
   // Mixing moves echoes, it neither adds nor removes any.
   CHECK(on_total == off_total);
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("traffic: a car following the lidar lies where it is at each firing's own time") {
+  // The ego drives +x at 10 m/s; the car behind it in its lane follows at the same speed,
+  // straight behind, where the sweep starts and ends (azimuth +-180 deg): its front face is
+  // seen at the sweep's first and last firings, 0.1 s and 1 m apart.
+  const auto world = TestWorld(false);
+  auto ego_x = [](double t) { return -60.0 + 10.0 * t; };
+  std::vector<EgoSample> ego;
+  for (double t = 0; t <= 10.0 + 1e-9; t += 0.1) ego.push_back({t, Eigen::Vector3d(ego_x(t), 0, kSensorZ)});
+  TrafficConfig tc;
+  tc.flow_veh_per_h = 1800;  // short headways: the follower close behind
+  tc.pedestrians_per_h = tc.cyclists_per_h = 0;
+  auto traffic = Traffic::Generate(*world, tc, ego, 0.0, 10.0, 5);
+  REQUIRE(traffic.ok());
+  const Agent* follower = nullptr;
+  for (const Agent& a : (*traffic)->agents())
+    if (a.follows_ego && a.space_shift_m < 0 && (!follower || a.time_shift_s > follower->time_shift_s)) follower = &a;
+  REQUIRE(follower != nullptr);
+  LidarSimulator lidar(*world, LidarConfig{}, traffic->get());
+  const int64_t stamp = 6'000'000;
+  auto pose = [&](double t) { return SE3(SO3(), Eigen::Vector3d(ego_x(t), 0, kSensorZ)); };
+  const auto scan = lidar.Sweep(stamp, pose, 3);
+  const auto& proto = (*traffic)->prototypes()[size_t(follower->prototype)];
+  const double half_length = proto.size_m.x() / 2;
+  auto front_x = [&](double t) { return (*traffic)->StateAt(*follower, t).position_local.x() + half_length; };
+  int on_face = 0, early = 0, late = 0;
+  double own_err = 0, mid_err = 0;
+  for (const auto& p : scan.points) {
+    const double t = 6.0 + p.t;
+    const Eigen::Vector3d q = pose(t).Translation() + Eigen::Vector3d(p.x, p.y, p.z);
+    // The car's front bumper face: 0.3 m to the beltline, within its width.
+    if (std::abs(q.y()) > 0.8 || q.z() < 0.4 || q.z() > 0.9 || q.x() > ego_x(t) - 2.0) continue;
+    if (std::abs(q.x() - front_x(t)) > 0.6) continue;
+    ++on_face;
+    own_err += std::abs(q.x() - front_x(t));
+    mid_err += std::abs(q.x() - front_x(6.0));
+    (p.t < 0 ? early : late)++;
+  }
+  MESSAGE(on_face << " points on the follower's front (" << early << " early, " << late
+                  << " late in the sweep), mean distance to the face at their own time "
+                  << own_err / std::max(1, on_face) << " m, at the sweep's middle " << mid_err / std::max(1, on_face));
+  REQUIRE(on_face > 20);
+  CHECK(early > 5);
+  CHECK(late > 5);
+  CHECK(own_err / on_face < 0.06);  // range noise 0.03 m
+  CHECK(mid_err / on_face > 0.3);   // a 0.05 s error is 0.5 m at 10 m/s
 }
 
 }  // namespace

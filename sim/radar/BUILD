@@ -73,3 +73,14 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_test(
+    name = "world_radar_scene_test",
+    srcs = ["world_radar_scene_test.cc"],
+    deps = [
+        ":radar",
+        ":world_scene",
+        "//sim/world",
+        "//third_party:doctest_main",
+    ],
+)
