@@ -16,6 +16,19 @@ cc_test(
     ],
 )
 
+# Lidar and radar odometry on a simulated window of the real drive with traffic.
+cc_test(
+    name = "traffic_odometry_test",
+    size = "large",
+    srcs = ["traffic_odometry_test.cc"],
+    deps = [
+        "//apps/runner:simulated_odometry",
+        "//sim/sequence",
+        "//tests/support:simulated_window",
+        "//third_party:doctest_main",
+    ],
+)
+
 # Teach on a simulated window of the real 2021-08-05 drive, repeat along it on the real
 # 2021-09-02 drive in the same simulated world: lidar-to-lidar, radar-to-radar and
 # radar-to-lidar localization scored with the Boreas localization metric.

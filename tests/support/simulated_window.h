@@ -15,5 +15,9 @@ inline constexpr const char* kTeachDrive = "boreas-gt/boreas-2021-08-05-13-34";
 std::unique_ptr<sim::SimulatedSequence> SimulatedWindow(double start_m, double length_m,
                                                         bool lidar = true, bool radar = true,
                                                         const std::string& drive = kTeachDrive);
+// The same with the given simulation options (traffic, weather, ...).
+std::unique_ptr<sim::SimulatedSequence> SimulatedWindow(double start_m, double length_m,
+                                                        const sim::SimulationOptions& options,
+                                                        const std::string& drive = kTeachDrive);
 
 }  // namespace whiteout::testing
