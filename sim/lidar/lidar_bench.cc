@@ -11,6 +11,7 @@
 #include "sensors/boreas/pose_csv.h"
 #include "sim/lidar/lidar_simulator.h"
 #include "sim/weather/weather.h"
+#include "sim/world/traffic.h"
 #include "sim/world/world.h"
 
 namespace {
@@ -93,6 +94,30 @@ int main(int argc, char** argv) {
                 c.name, kSweeps, s, kSweeps / s, cpu_ms, double(points) / kSweeps,
                 double(particle) / kSweeps, particle ? 100.0 * near5 / particle : 0.0,
                 (*world)->num_triangles());
+  }
+  // With traffic (whiteout sim --traffic): cars both ways, pedestrians, cyclists along the
+  // whole drive, each firing meeting them at its own time.
+  {
+    std::vector<sim::EgoSample> ego;
+    for (size_t i = 0; i < poses->size(); i += 10)
+      ego.push_back({(*poses)[i].t_us * 1e-6, (T_local_enu * (*poses)[i].T_enu_sensor).Translation()});
+    auto traffic = sim::Traffic::Generate(**world, sim::TrafficConfig{}, ego, poses->front().t_us * 1e-6,
+                                          poses->back().t_us * 1e-6, 1);
+    if (!traffic.ok()) {
+      std::fprintf(stderr, "lidar_bench: %s\n", traffic.error().message.c_str());
+      return 1;
+    }
+    sim::LidarSimulator lidar(**world, sim::LidarConfig{}, traffic->get());
+    size_t points = 0;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < kSweeps; ++i) {
+      const auto& rec = (*poses)[static_cast<size_t>(100 + i * 250) % poses->size()];
+      points += lidar.Sweep(rec.t_us, pose_at, static_cast<uint64_t>(i)).points.size();
+    }
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("lidar_bench clear, traffic: %d sweeps in %.2f s = %.1f sweeps/s, %.0f points/sweep "
+                "(%zu agents along the drive)\n",
+                kSweeps, s, kSweeps / s, double(points) / kSweeps, (*traffic)->agents().size());
   }
   // The realism options: the far scene (blocks behind the first row out to 200 m) with
   // mixed pixels, and RADIATE's HDL-32E, clear.
