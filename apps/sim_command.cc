@@ -5,7 +5,7 @@
 //              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 //              [--lidar alpha-prime|hdl32] [--radar cir304|cts350x]
 //              [--gt-error] [--calib-error] [--time-offset-ms MS] [--far-scene] [--mixed-pixels]
-//              [--traffic] [--realism]
+//              [--traffic] [--beam-divergence] [--realism]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
@@ -92,9 +92,11 @@ int RunSimCommand(int argc, char** argv) {
       {"traffic", false, false, "cars both ways in the travel lanes, pedestrians and cyclists on the "
                                 "sidewalks, seen at each ray's time (radar with their Doppler); "
                                 "parked cars drawn per drive from --seed"},
+      {"beam-divergence", false, false, "lidar echoes on surfaces at grazing incidence spread in "
+                                        "range with the beam's footprint (3.0 x 1.5 mrad)"},
       {"realism", false, false, "all realism effects on: --gt-error --calib-error --far-scene "
-                                "--mixed-pixels --traffic --time-offset-ms 1 (an explicit "
-                                "--time-offset-ms wins)"},
+                                "--mixed-pixels --traffic --beam-divergence --time-offset-ms 1 "
+                                "(an explicit --time-offset-ms wins)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -155,6 +157,7 @@ int RunSimCommand(int argc, char** argv) {
     return fail("--radar must be cir304 or cts350x, not '" + radar_model + "'", 2);
   const bool realism = args->Has("realism");
   options.lidar.mixed_pixels = realism || args->Has("mixed-pixels");
+  options.lidar.beam_divergence = realism || args->Has("beam-divergence");
   options.motion_distortion = !args->Has("no-motion-distortion");
   if (args->Has("no-doppler")) options.radar.doppler_beta_s = 0.0;
   options.ground_truth_error = realism || args->Has("gt-error");

@@ -110,14 +110,16 @@ int main(int argc, char** argv) {
     sim::LidarSimulator lidar(**world, sim::LidarConfig{}, traffic->get());
     size_t points = 0;
     const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
     for (int i = 0; i < kSweeps; ++i) {
       const auto& rec = (*poses)[static_cast<size_t>(100 + i * 250) % poses->size()];
       points += lidar.Sweep(rec.t_us, pose_at, static_cast<uint64_t>(i)).points.size();
     }
     const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("lidar_bench clear, traffic: %d sweeps in %.2f s = %.1f sweeps/s, %.0f points/sweep "
-                "(%zu agents along the drive)\n",
-                kSweeps, s, kSweeps / s, double(points) / kSweeps, (*traffic)->agents().size());
+    const double cpu_ms = 1e3 * double(std::clock() - c0) / CLOCKS_PER_SEC / kSweeps;
+    std::printf("lidar_bench clear, traffic: %d sweeps in %.2f s = %.1f sweeps/s, %.0f ms CPU/sweep, "
+                "%.0f points/sweep (%zu agents along the drive)\n",
+                kSweeps, s, kSweeps / s, cpu_ms, double(points) / kSweeps, (*traffic)->agents().size());
   }
   // The realism options: the far scene (blocks behind the first row out to 200 m) with
   // mixed pixels, and RADIATE's HDL-32E, clear.

@@ -1,5 +1,6 @@
 #include "sim/lidar/lidar_simulator.h"
 
+#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -45,6 +46,10 @@ Status ValidateLidarConfig(const LidarConfig& c) {
     return bad("need 0 <= min_range_m < max_range_m <= 2000");
   }
   if (!(c.range_at_10_percent_m > 0)) return bad("range_at_10_percent_m must be positive");
+  if (!(c.divergence_horizontal_rad >= 0 && c.divergence_horizontal_rad < 0.1 &&
+        c.divergence_vertical_rad >= 0 && c.divergence_vertical_rad < 0.1)) {
+    return bad("divergence_horizontal_rad / divergence_vertical_rad must be in [0, 0.1)");
+  }
   if (!(c.detection_softness > 0)) return bad("detection_softness must be positive");
   if (!(c.retroreflector_gain >= 1)) return bad("retroreflector_gain must be >= 1");
   if (!(c.intensity_noise >= 0)) return bad("intensity_noise must be >= 0");
@@ -169,6 +174,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
           break;
         }
         double best_power = 0, best_range = 0, best_intensity = 0;
+        double spread_sigma = 0;  // beam divergence: the footprint's range spread
         LidarEchoSource best_source = LidarEchoSource::kSurface;
         bool have = false;
         if (hit) {
@@ -196,6 +202,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             have = true;
             best_power = power;
             best_range = r;
+            if (config_.beam_divergence) spread_sigma = FootprintSpreadM(d, *hit);
             const double inc = 0.25 + 0.75 * hit->cos_incidence;
             best_intensity = retro ? 100.0 + 155.0 * std::min(1.0, power * r * r / 2.0)
                                    : 100.0 * rho * inc * weather_model_.Transmission(r);
@@ -209,6 +216,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             best_range = e->range_m;
             best_intensity = 100.0 * e->power * e->range_m * e->range_m;
             best_source = LidarEchoSource::kParticle;
+            spread_sigma = 0;
           }
         }
         if (fog) {
@@ -219,11 +227,13 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             best_range = e->range_m;
             best_intensity = 100.0 * e->power * e->range_m * e->range_m;
             best_source = LidarEchoSource::kFog;
+            spread_sigma = 0;
           }
         }
         if (!have) continue;
         // Range noise grows as the echo weakens towards the detection threshold.
-        const double sigma = config_.range_noise_m * std::sqrt(1.0 + 10.0 * p_det / best_power);
+        const double sigma_noise = config_.range_noise_m * std::sqrt(1.0 + 10.0 * p_det / best_power);
+        const double sigma = spread_sigma > 0 ? std::hypot(sigma_noise, spread_sigma) : sigma_noise;
         const double range = best_range + sigma * rng.Normal();
         if (range < config_.min_range_m || range > config_.max_range_m) continue;
         const double intensity = std::clamp(
@@ -254,6 +264,25 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     if (sources) sources->push_back(static_cast<LidarEchoSource>(state[i] - 1));
   }
   return scan;
+}
+
+double LidarSimulator::FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const {
+  const double c = std::clamp(hit.cos_incidence, 0.0, 1.0);
+  if (c >= 1.0) return 0.0;
+  // tan(theta), capped at 89 deg: past it the echo is too weak to be detected anyway.
+  const double tan_theta = std::min(57.3, std::sqrt(1.0 - c * c) / std::max(c, 1e-3));
+  // The plane of incidence across the beam: the normal's part transverse to the ray, in
+  // the beam's horizontal (scan) and vertical axes.
+  const Eigen::Vector3d d = dir.cast<double>(), n = hit.normal_local.cast<double>();
+  const Eigen::Vector3d n_perp = n - n.dot(d) * d;
+  Eigen::Vector3d h = d.cross(Eigen::Vector3d::UnitZ());
+  if (n_perp.norm() < 1e-9 || h.norm() < 1e-9) return 0.0;
+  h.normalize();
+  const Eigen::Vector3d v = h.cross(d);
+  const Eigen::Vector3d u = n_perp.normalized();
+  const double delta = std::hypot(config_.divergence_horizontal_rad * u.dot(h),
+                                  config_.divergence_vertical_rad * u.dot(v));
+  return hit.range_m * delta / 4.0 * tan_theta;
 }
 
 void LidarSimulator::MixEdges(std::vector<boreas::LidarPoint>& slots,

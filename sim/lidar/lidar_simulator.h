@@ -40,6 +40,16 @@ struct LidarConfig {
   // diverging beam (optics.beam_radius_exit_m + beam_divergence_rad / 2 * r) straddles
   // the edge and the two unresolved echoes merge into one at the power-weighted range.
   bool mixed_pixels = false;
+  // Beam divergence (off by default): the footprint grows with range and, on a surface
+  // seen at incidence theta, spans r * delta * tan(theta) in range (Soudarissanane et al.
+  // 2011, "Scanning geometry: influencing factor on the quality of terrestrial laser
+  // scanning points"); the echo's peak then lands anywhere in that spread: Gaussian with
+  // sigma = r * delta_eff / 4 * tan(theta) (1/e^2 full divergence delta, Gaussian beam
+  // profile), delta_eff the divergence in the plane of incidence. VLS-128 (the
+  // Alpha-Prime) user manual, Table F-1: 3.0 mrad horizontal, 1.5 mrad vertical.
+  bool beam_divergence = false;
+  double divergence_horizontal_rad = 3.0e-3;
+  double divergence_vertical_rad = 1.5e-3;
 };
 
 // The Velodyne HDL-32E of RADIATE (Velodyne HDL-32E datasheet / user manual): 32 lasers
@@ -84,6 +94,8 @@ class LidarSimulator {
   double FiringAzimuthRad(int k) const;
 
  private:
+  // Beam divergence: 1-sigma range spread of the echo of ray `dir` on `hit`.
+  double FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const;
   // Mixed pixels across depth edges (config.mixed_pixels), in place over one sweep's slots.
   void MixEdges(std::vector<boreas::LidarPoint>& slots, const std::vector<uint8_t>& state,
                 uint64_t seed) const;

@@ -400,3 +400,64 @@ TEST_CASE("traffic: a car following the lidar lies where it is at each firing's 
 
 }  // namespace
 }  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("beam divergence: the road at grazing incidence spreads in range as r delta tan(theta) / 4") {
+  // An open flat road, the lidar 2 m up: the laser nearest -8 deg meets the road at ~14 m,
+  // 82 deg from its normal, in the vertical plane (the VLS-128's 1.5 mrad divergence).
+  const auto world = TestWorld(false);
+  const auto& table = AlphaPrimeElevationsDeg();
+  int laser = 0;
+  for (int l = 0; l < kAlphaPrimeLasers; ++l)
+    if (std::abs(table[size_t(l)] + 8.0) < std::abs(table[size_t(laser)] + 8.0)) laser = l;
+  const double elev = table[size_t(laser)] * M_PI / 180.0;
+  const double r_true = kSensorZ / std::sin(-elev);
+  auto residual_std = [&](bool divergence) {
+    LidarConfig c;
+    c.beam_divergence = divergence;
+    LidarSimulator lidar(*world, c);
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, 2);
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (const auto& p : scan.points) {
+      if (int(p.laser_id) != laser || std::abs(p.y) > 3.5) continue;  // the road's lanes
+      const double e = Range(p) - r_true;
+      sum += e, sum2 += e * e, ++n;
+    }
+    REQUIRE(n > 200);
+    return std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  };
+  const double off = residual_std(false), on = residual_std(true);
+  const double theta = M_PI / 2 + elev;  // from the road's normal
+  const double spread = r_true * 1.5e-3 / 4.0 * std::tan(theta);
+  MESSAGE("laser " << laser << " at " << r_true << " m: range std " << off << " m off, " << on
+                   << " m with divergence (spread " << spread << " m)");
+  CHECK(off < 0.045);
+  CHECK(on == doctest::Approx(std::hypot(off, spread)).epsilon(0.15));
+}
+
+TEST_CASE("beam divergence: a wall at normal incidence does not spread") {
+  const auto world = TestWorld(true);
+  LidarConfig c;
+  c.beam_divergence = true;
+  LidarSimulator with(*world, c), without(*world, LidarConfig{});
+  auto wall_std = [&](const LidarSimulator& lidar) {
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, 4);
+    double sum2 = 0;
+    int n = 0;
+    for (const auto& p : scan.points) {
+      // The wall at x = 30, seen within 2 deg of its normal, near horizontal lasers.
+      if (std::abs(p.y) > 1.0 || p.x < 25 || std::abs(p.z) > 1.0) continue;
+      const double e = p.x - 30.0;
+      sum2 += e * e, ++n;
+    }
+    REQUIRE(n > 50);
+    return std::sqrt(sum2 / n);
+  };
+  CHECK(wall_std(with) == doctest::Approx(wall_std(without)).epsilon(0.1));
+}
+
+}  // namespace
+}  // namespace whiteout::sim
