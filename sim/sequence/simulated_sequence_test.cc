@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 
 #include "sensors/radar/radar_detect.h"
@@ -243,6 +244,48 @@ TEST_CASE("written to disk and read back it is the same sequence; the folder pas
              a->points[k].laser_id == b->points[k].laser_id;
     CHECK(same);
   }
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("traffic: frames deterministic from the seed, parked cars drawn per drive, off unchanged") {
+  SimulationOptions on = SmallOptions(5);
+  on.traffic = true;
+  auto a = SimulatedSequence::Create(ShortRoute(), on);
+  auto b = SimulatedSequence::Create(ShortRoute(), on);
+  auto plain = SimulatedSequence::Create(ShortRoute(), SmallOptions(5));
+  on.seed = 6;
+  auto other = SimulatedSequence::Create(ShortRoute(), on);
+  REQUIRE_MESSAGE(a.ok(), a.error().message);
+  REQUIRE(b.ok());
+  REQUIRE(plain.ok());
+  REQUIRE(other.ok());
+  REQUIRE((*a)->traffic() != nullptr);
+  CHECK((*plain)->traffic() == nullptr);
+  CHECK(!(*a)->traffic()->agents().empty());
+  for (size_t i : {size_t(0), size_t(2)}) {
+    auto la = (*a)->Lidar(i), lb = (*b)->Lidar(i);
+    REQUIRE(la.ok());
+    REQUIRE(la->points.size() == lb->points.size());
+    CHECK(std::memcmp(la->points.data(), lb->points.data(), la->points.size() * sizeof(boreas::LidarPoint)) == 0);
+  }
+  auto ra = (*a)->Radar(1), rb = (*b)->Radar(1);
+  REQUIRE(ra.ok());
+  CHECK(ra->power == rb->power);
+  // Each drive its own parked cars: the two seeds' parked cars are not where the other's are.
+  auto parked = [](const SimulatedSequence& s) {
+    std::vector<Eigen::Vector3f> out;
+    for (const auto& o : s.world().objects())
+      if (o.kind == ObjectKind::kParkedCar) out.push_back(o.center_local);
+    return out;
+  };
+  const auto pa = parked(**a), po = parked(**other), pp = parked(**plain);
+  CHECK(pa != po);
+  CHECK(pa != pp);
 }
 
 }  // namespace
