@@ -5,7 +5,7 @@
 //              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 //              [--lidar alpha-prime|hdl32] [--radar cir304|cts350x]
 //              [--gt-error] [--calib-error] [--time-offset-ms MS] [--far-scene] [--mixed-pixels]
-//              [--traffic] [--beam-divergence] [--realism]
+//              [--traffic] [--beam-divergence] [--lidar-dropouts] [--realism]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
@@ -94,9 +94,12 @@ int RunSimCommand(int argc, char** argv) {
                                 "parked cars drawn per drive from --seed"},
       {"beam-divergence", false, false, "lidar echoes on surfaces at grazing incidence spread in "
                                         "range with the beam's footprint (3.0 x 1.5 mrad)"},
+      {"lidar-dropouts", false, false, "dark and wet surfaces (wet road in rain or snow, car paint) "
+                                       "lose their specular share and drop below the lidar's "
+                                       "detection threshold at grazing incidence"},
       {"realism", false, false, "all realism effects on: --gt-error --calib-error --far-scene "
-                                "--mixed-pixels --traffic --beam-divergence --time-offset-ms 1 "
-                                "(an explicit --time-offset-ms wins)"},
+                                "--mixed-pixels --traffic --beam-divergence --lidar-dropouts "
+                                "--time-offset-ms 1 (an explicit --time-offset-ms wins)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -158,6 +161,7 @@ int RunSimCommand(int argc, char** argv) {
   const bool realism = args->Has("realism");
   options.lidar.mixed_pixels = realism || args->Has("mixed-pixels");
   options.lidar.beam_divergence = realism || args->Has("beam-divergence");
+  options.lidar.dark_wet_dropouts = realism || args->Has("lidar-dropouts");
   options.motion_distortion = !args->Has("no-motion-distortion");
   if (args->Has("no-doppler")) options.radar.doppler_beta_s = 0.0;
   options.ground_truth_error = realism || args->Has("gt-error");

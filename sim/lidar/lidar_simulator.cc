@@ -181,7 +181,9 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
           const Material& m = world_.material(hit->material_id);
           double rho = m.lidar_reflectivity;
           double cos_f = std::max(0.0, hit->cos_incidence);
-          if (wet > 0 && is_ground_material_[static_cast<size_t>(hit->material_id)]) {
+          if (config_.dark_wet_dropouts) {
+            cos_f *= SpecularLoss(hit->material_id, hit->cos_incidence, &rho);
+          } else if (wet > 0 && is_ground_material_[static_cast<size_t>(hit->material_id)]) {
             // A wet road is more specular: less diffuse albedo, faster fall-off at grazing.
             rho *= 1.0 - 0.5 * wet;
             cos_f = std::pow(cos_f, 1.0 + 2.0 * wet);
@@ -264,6 +266,50 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     if (sources) sources->push_back(static_cast<LidarEchoSource>(state[i] - 1));
   }
   return scan;
+}
+
+namespace {
+
+// Unpolarized Fresnel power reflectance of a smooth interface (air to index n).
+double Fresnel(double cos_i, double n) {
+  const double c = std::clamp(cos_i, 0.0, 1.0);
+  const double sin_t2 = (1.0 - c * c) / (n * n);
+  if (sin_t2 >= 1.0) return 1.0;
+  const double ct = std::sqrt(1.0 - sin_t2);
+  const double rs = (c - n * ct) / (c + n * ct), rp = (ct - n * c) / (ct + n * c);
+  return 0.5 * (rs * rs + rp * rp);
+}
+
+}  // namespace
+
+double LidarSimulator::SurfaceWetness(int material_id) const {
+  if (!is_ground_material_[static_cast<size_t>(material_id)] && material_id != kMatCarDark &&
+      material_id != kMatCarMid && material_id != kMatCarLight)
+    return 0.0;
+  // Rain: the road fully wet from 4 mm/h (as the base model); snowfall on a salted city
+  // street is slush and melt water: fully wet from 1 mm/h liquid equivalent (an assumption).
+  return std::min(1.0, std::max(weather_model_.road_wetness(), config_.weather.snow_mm_h / 1.0));
+}
+
+double LidarSimulator::SpecularLoss(int material_id, double cos_incidence, double* rho) const {
+  double loss = 1.0;
+  const double w = SurfaceWetness(material_id);
+  if (w > 0) {
+    // A water film (n = 1.33 at 905 nm) darkens what is under it (Lekner and Dorf 1988,
+    // "Why some things are darker when wet": wet asphalt and soil keep about half their
+    // dry reflectance) and mirrors away the Fresnel share on the way in and out, which at
+    // grazing incidence is most of it.
+    *rho *= 1.0 - 0.5 * w;
+    const double t = 1.0 - Fresnel(cos_incidence, 1.33);
+    loss *= 1.0 - w * (1.0 - t * t);
+  }
+  if (material_id == kMatCarDark || material_id == kMatCarMid || material_id == kMatCarLight) {
+    // Car paint's clear coat (n = 1.5) mirrors its Fresnel share away both ways: a dark car
+    // at an oblique angle returns little diffuse light and drops out first.
+    const double t = 1.0 - Fresnel(cos_incidence, 1.5);
+    loss *= t * t;
+  }
+  return loss;
 }
 
 double LidarSimulator::FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const {

@@ -49,7 +49,12 @@ struct LidarConfig {
   // Alpha-Prime) user manual, Table F-1: 3.0 mrad horizontal, 1.5 mrad vertical.
   bool beam_divergence = false;
   double divergence_horizontal_rad = 3.0e-3;
-  double divergence_vertical_rad = 1.5e-3;
+  double divergence_vertical_rad = 1.5e-3;  // Dropouts on dark and wet surfaces (off by default; replaces the base model's wet-road
+  // heuristic): a return needs rho cos(theta) / R^2 above the detection power set by
+  // range_at_10_percent_m; wet surfaces (the road in rain and snow, car bodies) lose half
+  // their diffuse albedo and the Fresnel share of a water film both ways, car paint its
+  // clear coat's, so dark and wet surfaces at grazing incidence fall below the threshold.
+  bool dark_wet_dropouts = false;
 };
 
 // The Velodyne HDL-32E of RADIATE (Velodyne HDL-32E datasheet / user manual): 32 lasers
@@ -94,6 +99,10 @@ class LidarSimulator {
   double FiringAzimuthRad(int k) const;
 
  private:
+  // Dark and wet surfaces: the wetness of a material under the weather, in [0, 1], and the
+  // factor on its diffuse return at this incidence (rho is darkened in place).
+  double SurfaceWetness(int material_id) const;
+  double SpecularLoss(int material_id, double cos_incidence, double* rho) const;
   // Beam divergence: 1-sigma range spread of the echo of ray `dir` on `hit`.
   double FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const;
   // Mixed pixels across depth edges (config.mixed_pixels), in place over one sweep's slots.

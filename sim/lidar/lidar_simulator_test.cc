@@ -461,3 +461,91 @@ TEST_CASE("beam divergence: a wall at normal incidence does not spread") {
 
 }  // namespace
 }  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("dropouts: a wet road at grazing incidence is detected as often as its power says") {
+  // Rain 2 mm/h (road half wet): asphalt 0.1 darkened to 0.075, the water film's Fresnel
+  // loss both ways, the rain's two-way extinction, against the Alpha-Prime's threshold (a
+  // 10 % target detected half the time at 220 m). The laser whose road return sits nearest
+  // the threshold must drop out at the rate the soft threshold gives.
+  const auto world = TestWorld(false);
+  LidarConfig c;
+  c.weather.rain_mm_h = 2.0;
+  c.dark_wet_dropouts = true;
+  LidarSimulator lidar(*world, c);
+  const double wet = 0.5, alpha = 0.01 * std::pow(2.0, 0.6);
+  auto fresnel = [](double ci, double n) {
+    const double st2 = (1 - ci * ci) / (n * n), ct = std::sqrt(1 - st2);
+    const double rs = (ci - n * ct) / (ci + n * ct), rp = (ct - n * ci) / (ct + n * ci);
+    return 0.5 * (rs * rs + rp * rp);
+  };
+  auto p_detect = [&](double elev_rad, double* range) {
+    const double r = kSensorZ / std::sin(-elev_rad), ci = std::sin(-elev_rad);
+    const double t = 1 - fresnel(ci, 1.33);
+    const double power = 0.1 * (1 - 0.5 * wet) * ci * (1 - wet * (1 - t * t)) * std::exp(-2 * alpha * r) / (r * r);
+    *range = r;
+    return 1.0 / (1.0 + std::exp(-std::log(power / lidar.detection_power()) / c.detection_softness));
+  };
+  const auto& table = AlphaPrimeElevationsDeg();
+  int laser = -1;
+  double best = 1, r_true = 0;
+  for (int l = 0; l < kAlphaPrimeLasers; ++l) {
+    double r;
+    if (table[size_t(l)] > -0.5) continue;
+    const double p = p_detect(table[size_t(l)] * M_PI / 180, &r);
+    if (r < 100 && std::abs(p - 0.5) < best) best = std::abs(p - 0.5), laser = l, r_true = r;
+  }
+  REQUIRE(laser >= 0);
+  double r;
+  const double expected = p_detect(table[size_t(laser)] * M_PI / 180, &r);
+  // Firings whose road point lies in the asphalt of the ego lane (|y| < 1.4 m).
+  const double ce = std::cos(table[size_t(laser)] * M_PI / 180);
+  int firings = 0, detected = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, seed);
+    for (int k = 0; k < 1800; ++k) {
+      const double az = lidar.FiringAzimuthRad(k);
+      firings += std::abs(r_true * ce * std::sin(az)) < 1.4;
+    }
+    for (const auto& p : scan.points)
+      detected += int(p.laser_id) == laser && std::abs(p.y) < 1.4 && std::abs(Range(p) - r_true) < 0.5;
+  }
+  const double measured = double(detected) / firings;
+  MESSAGE("laser " << laser << ", wet road at " << r_true << " m: detected " << measured << " of firings, model "
+                   << expected);
+  REQUIRE(firings > 100);
+  CHECK(measured == doctest::Approx(expected).epsilon(0.15));
+  CHECK(expected > 0.2);
+  CHECK(expected < 0.8);
+}
+
+TEST_CASE("dropouts: dark car paint seen obliquely loses its clear coat's reflection") {
+  // A dark car's side (albedo 0.06, 4.5 m x 1.5 m) 100 m ahead, above the threshold square
+  // on; turned to 75 deg incidence the clear coat (n = 1.5) mirrors 25 % away each way:
+  // the detection rate per beam falls from ~0.3 to ~0.08 (logistic threshold).
+  auto returns = [](double incidence_deg, bool dropouts) {
+    const double yaw = (90.0 - incidence_deg) * M_PI / 180;
+    const auto world = TestWorld(false, {{Eigen::Vector3d(100, 0, 0.3), Eigen::Vector3d(4.5, 0.05, 1.5), yaw, kMatCarDark}});
+    LidarConfig c;
+    c.dark_wet_dropouts = dropouts;
+    LidarSimulator lidar(*world, c);
+    int n = 0;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, seed);
+      for (const auto& p : scan.points) n += p.x > 95 && p.x < 105 && std::abs(p.y) < 4 && p.z > -1.6;
+    }
+    return n;
+  };
+  const int square_off = returns(0, false), square_on = returns(0, true);
+  const int oblique_off = returns(75, false), oblique_on = returns(75, true);
+  MESSAGE("dark car side at 100 m: square on " << square_off << " -> " << square_on << " returns, at 75 deg "
+                                              << oblique_off << " -> " << oblique_on);
+  CHECK(square_off > 100);
+  CHECK(square_on > 0.75 * square_off);
+  CHECK(oblique_on < 0.6 * oblique_off);
+}
+
+}  // namespace
+}  // namespace whiteout::sim
