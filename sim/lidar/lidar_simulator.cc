@@ -1,5 +1,6 @@
 #include "sim/lidar/lidar_simulator.h"
 
+#include <Eigen/Geometry>
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
@@ -12,6 +13,7 @@
 #include "sim/lidar/alpha_prime.h"
 #include "sim/world/materials.h"
 #include "sim/world/random.h"
+#include "sim/world/sweep_scene.h"
 
 namespace whiteout::sim {
 
@@ -44,6 +46,10 @@ Status ValidateLidarConfig(const LidarConfig& c) {
     return bad("need 0 <= min_range_m < max_range_m <= 2000");
   }
   if (!(c.range_at_10_percent_m > 0)) return bad("range_at_10_percent_m must be positive");
+  if (!(c.divergence_horizontal_rad >= 0 && c.divergence_horizontal_rad < 0.1 &&
+        c.divergence_vertical_rad >= 0 && c.divergence_vertical_rad < 0.1)) {
+    return bad("divergence_horizontal_rad / divergence_vertical_rad must be in [0, 0.1)");
+  }
   if (!(c.detection_softness > 0)) return bad("detection_softness must be positive");
   if (!(c.retroreflector_gain >= 1)) return bad("retroreflector_gain must be >= 1");
   if (!(c.intensity_noise >= 0)) return bad("intensity_noise must be >= 0");
@@ -64,8 +70,9 @@ Status ValidateLidarConfig(const LidarConfig& c) {
   return Ok{};
 }
 
-LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config)
+LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config, const Traffic* traffic)
     : world_(world),
+      traffic_(traffic),
       config_(config),
       valid_(ValidateLidarConfig(config).ok()),
       detection_power_(0.1 / (config.range_at_10_percent_m * config.range_at_10_percent_m)),
@@ -113,6 +120,9 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     O[static_cast<size_t>(k)] = T.Translation().cast<float>();
     blocked[static_cast<size_t>(k)] = LidarAzimuthBlocked(config_.weather, FiringAzimuthRad(k));
   }
+  // The moving objects over the sweep, each firing meeting them at its own time.
+  const SweepScene scene(world_, traffic_, t_mid + FiringTimeOffsetS(0), t_mid + FiringTimeOffsetS(n_fire - 1),
+                         O[static_cast<size_t>(n_fire / 2)].cast<double>(), config_.max_range_m);
   std::vector<boreas::LidarPoint> slots(static_cast<size_t>(n_fire) * kLasers);
   std::vector<uint8_t> state(slots.size(), 0);  // 0 none, 1 + LidarEchoSource
 
@@ -141,7 +151,8 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             Rk * Eigen::Vector3f(cos_elev_[static_cast<size_t>(l)] * ca,
                                  cos_elev_[static_cast<size_t>(l)] * sa, sin_elev_[static_cast<size_t>(l)]);
       }
-      world_.FirstHitPacket(o, dirs, min_range, max_range, first);
+      const double t_abs = t_mid + FiringTimeOffsetS(k);
+      scene.FirstHitPacket(o, dirs, min_range, max_range, t_abs, first);
       for (int l = 0; l < kLasers; ++l) {
         Rng rng(HashSeed({seed, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
         const Eigen::Vector3f d_s(cos_elev_[static_cast<size_t>(l)] * ca,
@@ -152,7 +163,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
         std::optional<SurfaceHit> hit = first[static_cast<size_t>(l)];
         float near_m = min_range;
         for (int pass = 0; pass < 8; ++pass) {
-          if (pass > 0) hit = world_.FirstHit(o, d, near_m, max_range);
+          if (pass > 0) hit = scene.FirstHit(o, d, near_m, max_range, t_abs);
           if (!hit) break;
           const float tx = world_.material(hit->material_id).lidar_transmission;
           if (tx > 0 && rng.Uniform() < tx) {
@@ -163,13 +174,16 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
           break;
         }
         double best_power = 0, best_range = 0, best_intensity = 0;
+        double spread_sigma = 0;  // beam divergence: the footprint's range spread
         LidarEchoSource best_source = LidarEchoSource::kSurface;
         bool have = false;
         if (hit) {
           const Material& m = world_.material(hit->material_id);
           double rho = m.lidar_reflectivity;
           double cos_f = std::max(0.0, hit->cos_incidence);
-          if (wet > 0 && is_ground_material_[static_cast<size_t>(hit->material_id)]) {
+          if (config_.dark_wet_dropouts) {
+            cos_f *= SpecularLoss(hit->material_id, hit->cos_incidence, &rho);
+          } else if (wet > 0 && is_ground_material_[static_cast<size_t>(hit->material_id)]) {
             // A wet road is more specular: less diffuse albedo, faster fall-off at grazing.
             rho *= 1.0 - 0.5 * wet;
             cos_f = std::pow(cos_f, 1.0 + 2.0 * wet);
@@ -190,6 +204,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             have = true;
             best_power = power;
             best_range = r;
+            if (config_.beam_divergence) spread_sigma = FootprintSpreadM(d, *hit);
             const double inc = 0.25 + 0.75 * hit->cos_incidence;
             best_intensity = retro ? 100.0 + 155.0 * std::min(1.0, power * r * r / 2.0)
                                    : 100.0 * rho * inc * weather_model_.Transmission(r);
@@ -203,6 +218,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             best_range = e->range_m;
             best_intensity = 100.0 * e->power * e->range_m * e->range_m;
             best_source = LidarEchoSource::kParticle;
+            spread_sigma = 0;
           }
         }
         if (fog) {
@@ -213,11 +229,13 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
             best_range = e->range_m;
             best_intensity = 100.0 * e->power * e->range_m * e->range_m;
             best_source = LidarEchoSource::kFog;
+            spread_sigma = 0;
           }
         }
         if (!have) continue;
         // Range noise grows as the echo weakens towards the detection threshold.
-        const double sigma = config_.range_noise_m * std::sqrt(1.0 + 10.0 * p_det / best_power);
+        const double sigma_noise = config_.range_noise_m * std::sqrt(1.0 + 10.0 * p_det / best_power);
+        const double sigma = spread_sigma > 0 ? std::hypot(sigma_noise, spread_sigma) : sigma_noise;
         const double range = best_range + sigma * rng.Normal();
         if (range < config_.min_range_m || range > config_.max_range_m) continue;
         const double intensity = std::clamp(
@@ -248,6 +266,69 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
     if (sources) sources->push_back(static_cast<LidarEchoSource>(state[i] - 1));
   }
   return scan;
+}
+
+namespace {
+
+// Unpolarized Fresnel power reflectance of a smooth interface (air to index n).
+double Fresnel(double cos_i, double n) {
+  const double c = std::clamp(cos_i, 0.0, 1.0);
+  const double sin_t2 = (1.0 - c * c) / (n * n);
+  if (sin_t2 >= 1.0) return 1.0;
+  const double ct = std::sqrt(1.0 - sin_t2);
+  const double rs = (c - n * ct) / (c + n * ct), rp = (ct - n * c) / (ct + n * c);
+  return 0.5 * (rs * rs + rp * rp);
+}
+
+}  // namespace
+
+double LidarSimulator::SurfaceWetness(int material_id) const {
+  if (!is_ground_material_[static_cast<size_t>(material_id)] && material_id != kMatCarDark &&
+      material_id != kMatCarMid && material_id != kMatCarLight)
+    return 0.0;
+  // Rain: the road fully wet from 4 mm/h (as the base model); snowfall on a salted city
+  // street is slush and melt water: fully wet from 1 mm/h liquid equivalent (an assumption).
+  return std::min(1.0, std::max(weather_model_.road_wetness(), config_.weather.snow_mm_h / 1.0));
+}
+
+double LidarSimulator::SpecularLoss(int material_id, double cos_incidence, double* rho) const {
+  double loss = 1.0;
+  const double w = SurfaceWetness(material_id);
+  if (w > 0) {
+    // A water film (n = 1.33 at 905 nm) darkens what is under it (Lekner and Dorf 1988,
+    // "Why some things are darker when wet": wet asphalt and soil keep about half their
+    // dry reflectance) and mirrors away the Fresnel share on the way in and out, which at
+    // grazing incidence is most of it.
+    *rho *= 1.0 - 0.5 * w;
+    const double t = 1.0 - Fresnel(cos_incidence, 1.33);
+    loss *= 1.0 - w * (1.0 - t * t);
+  }
+  if (material_id == kMatCarDark || material_id == kMatCarMid || material_id == kMatCarLight) {
+    // Car paint's clear coat (n = 1.5) mirrors its Fresnel share away both ways: a dark car
+    // at an oblique angle returns little diffuse light and drops out first.
+    const double t = 1.0 - Fresnel(cos_incidence, 1.5);
+    loss *= t * t;
+  }
+  return loss;
+}
+
+double LidarSimulator::FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const {
+  const double c = std::clamp(hit.cos_incidence, 0.0, 1.0);
+  if (c >= 1.0) return 0.0;
+  // tan(theta), capped at 89 deg: past it the echo is too weak to be detected anyway.
+  const double tan_theta = std::min(57.3, std::sqrt(1.0 - c * c) / std::max(c, 1e-3));
+  // The plane of incidence across the beam: the normal's part transverse to the ray, in
+  // the beam's horizontal (scan) and vertical axes.
+  const Eigen::Vector3d d = dir.cast<double>(), n = hit.normal_local.cast<double>();
+  const Eigen::Vector3d n_perp = n - n.dot(d) * d;
+  Eigen::Vector3d h = d.cross(Eigen::Vector3d::UnitZ());
+  if (n_perp.norm() < 1e-9 || h.norm() < 1e-9) return 0.0;
+  h.normalize();
+  const Eigen::Vector3d v = h.cross(d);
+  const Eigen::Vector3d u = n_perp.normalized();
+  const double delta = std::hypot(config_.divergence_horizontal_rad * u.dot(h),
+                                  config_.divergence_vertical_rad * u.dot(v));
+  return hit.range_m * delta / 4.0 * tan_theta;
 }
 
 void LidarSimulator::MixEdges(std::vector<boreas::LidarPoint>& slots,

@@ -12,6 +12,7 @@
 #include "sensors/boreas/lidar_scan.h"
 #include "sim/weather/lidar_weather.h"
 #include "sim/weather/weather.h"
+#include "sim/world/traffic.h"
 #include "sim/world/world.h"
 
 namespace whiteout::sim {
@@ -39,6 +40,21 @@ struct LidarConfig {
   // diverging beam (optics.beam_radius_exit_m + beam_divergence_rad / 2 * r) straddles
   // the edge and the two unresolved echoes merge into one at the power-weighted range.
   bool mixed_pixels = false;
+  // Beam divergence (off by default): the footprint grows with range and, on a surface
+  // seen at incidence theta, spans r * delta * tan(theta) in range (Soudarissanane et al.
+  // 2011, "Scanning geometry: influencing factor on the quality of terrestrial laser
+  // scanning points"); the echo's peak then lands anywhere in that spread: Gaussian with
+  // sigma = r * delta_eff / 4 * tan(theta) (1/e^2 full divergence delta, Gaussian beam
+  // profile), delta_eff the divergence in the plane of incidence. VLS-128 (the
+  // Alpha-Prime) user manual, Table F-1: 3.0 mrad horizontal, 1.5 mrad vertical.
+  bool beam_divergence = false;
+  double divergence_horizontal_rad = 3.0e-3;
+  double divergence_vertical_rad = 1.5e-3;  // Dropouts on dark and wet surfaces (off by default; replaces the base model's wet-road
+  // heuristic): a return needs rho cos(theta) / R^2 above the detection power set by
+  // range_at_10_percent_m; wet surfaces (the road in rain and snow, car bodies) lose half
+  // their diffuse albedo and the Fresnel share of a water film both ways, car paint its
+  // clear coat's, so dark and wet surfaces at grazing incidence fall below the threshold.
+  bool dark_wet_dropouts = false;
 };
 
 // The Velodyne HDL-32E of RADIATE (Velodyne HDL-32E datasheet / user manual): 32 lasers
@@ -61,8 +77,9 @@ enum class LidarEchoSource : uint8_t { kSurface = 0, kParticle = 1, kFog = 2 };
 
 class LidarSimulator {
  public:
-  // `world` must outlive the simulator.
-  LidarSimulator(const World& world, const LidarConfig& config);
+  // `world` (and `traffic`, if any: the moving objects, cast at each firing's time) must
+  // outlive the simulator.
+  LidarSimulator(const World& world, const LidarConfig& config, const Traffic* traffic = nullptr);
 
   const LidarConfig& config() const { return config_; }
   double detection_power() const { return detection_power_; }
@@ -82,10 +99,17 @@ class LidarSimulator {
   double FiringAzimuthRad(int k) const;
 
  private:
+  // Dark and wet surfaces: the wetness of a material under the weather, in [0, 1], and the
+  // factor on its diffuse return at this incidence (rho is darkened in place).
+  double SurfaceWetness(int material_id) const;
+  double SpecularLoss(int material_id, double cos_incidence, double* rho) const;
+  // Beam divergence: 1-sigma range spread of the echo of ray `dir` on `hit`.
+  double FootprintSpreadM(const Eigen::Vector3f& dir, const SurfaceHit& hit) const;
   // Mixed pixels across depth edges (config.mixed_pixels), in place over one sweep's slots.
   void MixEdges(std::vector<boreas::LidarPoint>& slots, const std::vector<uint8_t>& state,
                 uint64_t seed) const;
   const World& world_;
+  const Traffic* traffic_;
   LidarConfig config_;
   bool valid_;
   double detection_power_;

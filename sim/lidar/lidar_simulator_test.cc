@@ -12,6 +12,7 @@
 
 #include "sim/lidar/alpha_prime.h"
 #include "sim/world/materials.h"
+#include "sim/world/traffic.h"
 
 namespace whiteout::sim {
 namespace {
@@ -342,6 +343,208 @@ TEST_CASE("mixed pixels: a panel 0.3 m in front of a wall leaves points between 
   CHECK(on < 0.2 * on_all);
   // Mixing moves echoes, it neither adds nor removes any.
   CHECK(on_total == off_total);
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("traffic: a car following the lidar lies where it is at each firing's own time") {
+  // The ego drives +x at 10 m/s; the car behind it in its lane follows at the same speed,
+  // straight behind, where the sweep starts and ends (azimuth +-180 deg): its front face is
+  // seen at the sweep's first and last firings, 0.1 s and 1 m apart.
+  const auto world = TestWorld(false);
+  auto ego_x = [](double t) { return -60.0 + 10.0 * t; };
+  std::vector<EgoSample> ego;
+  for (double t = 0; t <= 10.0 + 1e-9; t += 0.1) ego.push_back({t, Eigen::Vector3d(ego_x(t), 0, kSensorZ)});
+  TrafficConfig tc;
+  tc.flow_veh_per_h = 1800;  // short headways: the follower close behind
+  tc.pedestrians_per_h = tc.cyclists_per_h = 0;
+  auto traffic = Traffic::Generate(*world, tc, ego, 0.0, 10.0, 5);
+  REQUIRE(traffic.ok());
+  const Agent* follower = nullptr;
+  for (const Agent& a : (*traffic)->agents())
+    if (a.follows_ego && a.space_shift_m < 0 && (!follower || a.time_shift_s > follower->time_shift_s)) follower = &a;
+  REQUIRE(follower != nullptr);
+  LidarSimulator lidar(*world, LidarConfig{}, traffic->get());
+  const int64_t stamp = 6'000'000;
+  auto pose = [&](double t) { return SE3(SO3(), Eigen::Vector3d(ego_x(t), 0, kSensorZ)); };
+  const auto scan = lidar.Sweep(stamp, pose, 3);
+  const auto& proto = (*traffic)->prototypes()[size_t(follower->prototype)];
+  const double half_length = proto.size_m.x() / 2;
+  auto front_x = [&](double t) { return (*traffic)->StateAt(*follower, t).position_local.x() + half_length; };
+  int on_face = 0, early = 0, late = 0;
+  double own_err = 0, mid_err = 0;
+  for (const auto& p : scan.points) {
+    const double t = 6.0 + p.t;
+    const Eigen::Vector3d q = pose(t).Translation() + Eigen::Vector3d(p.x, p.y, p.z);
+    // The car's front bumper face: 0.3 m to the beltline, within its width.
+    if (std::abs(q.y()) > 0.8 || q.z() < 0.4 || q.z() > 0.9 || q.x() > ego_x(t) - 2.0) continue;
+    if (std::abs(q.x() - front_x(t)) > 0.6) continue;
+    ++on_face;
+    own_err += std::abs(q.x() - front_x(t));
+    mid_err += std::abs(q.x() - front_x(6.0));
+    (p.t < 0 ? early : late)++;
+  }
+  MESSAGE(on_face << " points on the follower's front (" << early << " early, " << late
+                  << " late in the sweep), mean distance to the face at their own time "
+                  << own_err / std::max(1, on_face) << " m, at the sweep's middle " << mid_err / std::max(1, on_face));
+  REQUIRE(on_face > 20);
+  CHECK(early > 5);
+  CHECK(late > 5);
+  CHECK(own_err / on_face < 0.06);  // range noise 0.03 m
+  CHECK(mid_err / on_face > 0.3);   // a 0.05 s error is 0.5 m at 10 m/s
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("beam divergence: the road at grazing incidence spreads in range as r delta tan(theta) / 4") {
+  // An open flat road, the lidar 2 m up: the laser nearest -8 deg meets the road at ~14 m,
+  // 82 deg from its normal, in the vertical plane (the VLS-128's 1.5 mrad divergence).
+  const auto world = TestWorld(false);
+  const auto& table = AlphaPrimeElevationsDeg();
+  int laser = 0;
+  for (int l = 0; l < kAlphaPrimeLasers; ++l)
+    if (std::abs(table[size_t(l)] + 8.0) < std::abs(table[size_t(laser)] + 8.0)) laser = l;
+  const double elev = table[size_t(laser)] * M_PI / 180.0;
+  const double r_true = kSensorZ / std::sin(-elev);
+  auto residual_std = [&](bool divergence) {
+    LidarConfig c;
+    c.beam_divergence = divergence;
+    LidarSimulator lidar(*world, c);
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, 2);
+    double sum = 0, sum2 = 0;
+    int n = 0;
+    for (const auto& p : scan.points) {
+      if (int(p.laser_id) != laser || std::abs(p.y) > 3.5) continue;  // the road's lanes
+      const double e = Range(p) - r_true;
+      sum += e, sum2 += e * e, ++n;
+    }
+    REQUIRE(n > 200);
+    return std::sqrt(sum2 / n - (sum / n) * (sum / n));
+  };
+  const double off = residual_std(false), on = residual_std(true);
+  const double theta = M_PI / 2 + elev;  // from the road's normal
+  const double spread = r_true * 1.5e-3 / 4.0 * std::tan(theta);
+  MESSAGE("laser " << laser << " at " << r_true << " m: range std " << off << " m off, " << on
+                   << " m with divergence (spread " << spread << " m)");
+  CHECK(off < 0.045);
+  CHECK(on == doctest::Approx(std::hypot(off, spread)).epsilon(0.15));
+}
+
+TEST_CASE("beam divergence: a wall at normal incidence does not spread") {
+  const auto world = TestWorld(true);
+  LidarConfig c;
+  c.beam_divergence = true;
+  LidarSimulator with(*world, c), without(*world, LidarConfig{});
+  auto wall_std = [&](const LidarSimulator& lidar) {
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, 4);
+    double sum2 = 0;
+    int n = 0;
+    for (const auto& p : scan.points) {
+      // The wall at x = 30, seen within 2 deg of its normal, near horizontal lasers.
+      if (std::abs(p.y) > 1.0 || p.x < 25 || std::abs(p.z) > 1.0) continue;
+      const double e = p.x - 30.0;
+      sum2 += e * e, ++n;
+    }
+    REQUIRE(n > 50);
+    return std::sqrt(sum2 / n);
+  };
+  CHECK(wall_std(with) == doctest::Approx(wall_std(without)).epsilon(0.1));
+}
+
+}  // namespace
+}  // namespace whiteout::sim
+
+namespace whiteout::sim {
+namespace {
+
+TEST_CASE("dropouts: a wet road at grazing incidence is detected as often as its power says") {
+  // Rain 2 mm/h (road half wet): asphalt 0.1 darkened to 0.075, the water film's Fresnel
+  // loss both ways, the rain's two-way extinction, against the Alpha-Prime's threshold (a
+  // 10 % target detected half the time at 220 m). The laser whose road return sits nearest
+  // the threshold must drop out at the rate the soft threshold gives.
+  const auto world = TestWorld(false);
+  LidarConfig c;
+  c.weather.rain_mm_h = 2.0;
+  c.dark_wet_dropouts = true;
+  LidarSimulator lidar(*world, c);
+  const double wet = 0.5, alpha = 0.01 * std::pow(2.0, 0.6);
+  auto fresnel = [](double ci, double n) {
+    const double st2 = (1 - ci * ci) / (n * n), ct = std::sqrt(1 - st2);
+    const double rs = (ci - n * ct) / (ci + n * ct), rp = (ct - n * ci) / (ct + n * ci);
+    return 0.5 * (rs * rs + rp * rp);
+  };
+  auto p_detect = [&](double elev_rad, double* range) {
+    const double r = kSensorZ / std::sin(-elev_rad), ci = std::sin(-elev_rad);
+    const double t = 1 - fresnel(ci, 1.33);
+    const double power = 0.1 * (1 - 0.5 * wet) * ci * (1 - wet * (1 - t * t)) * std::exp(-2 * alpha * r) / (r * r);
+    *range = r;
+    return 1.0 / (1.0 + std::exp(-std::log(power / lidar.detection_power()) / c.detection_softness));
+  };
+  const auto& table = AlphaPrimeElevationsDeg();
+  int laser = -1;
+  double best = 1, r_true = 0;
+  for (int l = 0; l < kAlphaPrimeLasers; ++l) {
+    double r;
+    if (table[size_t(l)] > -0.5) continue;
+    const double p = p_detect(table[size_t(l)] * M_PI / 180, &r);
+    if (r < 100 && std::abs(p - 0.5) < best) best = std::abs(p - 0.5), laser = l, r_true = r;
+  }
+  REQUIRE(laser >= 0);
+  double r;
+  const double expected = p_detect(table[size_t(laser)] * M_PI / 180, &r);
+  // Firings whose road point lies in the asphalt of the ego lane (|y| < 1.4 m).
+  const double ce = std::cos(table[size_t(laser)] * M_PI / 180);
+  int firings = 0, detected = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, seed);
+    for (int k = 0; k < 1800; ++k) {
+      const double az = lidar.FiringAzimuthRad(k);
+      firings += std::abs(r_true * ce * std::sin(az)) < 1.4;
+    }
+    for (const auto& p : scan.points)
+      detected += int(p.laser_id) == laser && std::abs(p.y) < 1.4 && std::abs(Range(p) - r_true) < 0.5;
+  }
+  const double measured = double(detected) / firings;
+  MESSAGE("laser " << laser << ", wet road at " << r_true << " m: detected " << measured << " of firings, model "
+                   << expected);
+  REQUIRE(firings > 100);
+  CHECK(measured == doctest::Approx(expected).epsilon(0.15));
+  CHECK(expected > 0.2);
+  CHECK(expected < 0.8);
+}
+
+TEST_CASE("dropouts: dark car paint seen obliquely loses its clear coat's reflection") {
+  // A dark car's side (albedo 0.06, 4.5 m x 1.5 m) 100 m ahead, above the threshold square
+  // on; turned to 75 deg incidence the clear coat (n = 1.5) mirrors 25 % away each way:
+  // the detection rate per beam falls from ~0.3 to ~0.08 (logistic threshold).
+  auto returns = [](double incidence_deg, bool dropouts) {
+    const double yaw = (90.0 - incidence_deg) * M_PI / 180;
+    const auto world = TestWorld(false, {{Eigen::Vector3d(100, 0, 0.3), Eigen::Vector3d(4.5, 0.05, 1.5), yaw, kMatCarDark}});
+    LidarConfig c;
+    c.dark_wet_dropouts = dropouts;
+    LidarSimulator lidar(*world, c);
+    int n = 0;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      const auto scan = lidar.Sweep(1'000'000, [](double) { return Static(); }, seed);
+      for (const auto& p : scan.points) n += p.x > 95 && p.x < 105 && std::abs(p.y) < 4 && p.z > -1.6;
+    }
+    return n;
+  };
+  const int square_off = returns(0, false), square_on = returns(0, true);
+  const int oblique_off = returns(75, false), oblique_on = returns(75, true);
+  MESSAGE("dark car side at 100 m: square on " << square_off << " -> " << square_on << " returns, at 75 deg "
+                                              << oblique_off << " -> " << oblique_on);
+  CHECK(square_off > 100);
+  CHECK(square_on > 0.75 * square_off);
+  CHECK(oblique_on < 0.6 * oblique_off);
 }
 
 }  // namespace
