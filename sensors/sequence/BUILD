@@ -114,13 +114,46 @@ cc_test(
     ],
 )
 
-# OpenSequence: detects a folder's dataset (Boreas, RADIATE, Oxford) and opens it.
+# A MulRan folder (bare polar radar PNG, KITTI-style Ouster .bin, global_pose.csv) as a Sequence.
+cc_library(
+    name = "mulran_folder",
+    srcs = ["mulran_folder.cc"],
+    hdrs = ["mulran_folder.h"],
+    deps = [
+        ":sequence",
+        "//core/base:result",
+        "//core/geometry",
+        "//sensors/boreas:calib_file",
+        "//sensors/formats:float_cloud_bin",
+        "//sensors/model:sensor_model",
+        "//sensors/model:sensors_yaml",
+        "//sensors/mulran",
+        "//sensors/sequence/internal:list_stamps",
+    ],
+)
+
+cc_test(
+    name = "mulran_folder_test",
+    size = "small",
+    srcs = ["mulran_folder_test.cc"],
+    deps = [
+        ":mulran_folder",
+        ":open_sequence",
+        "//sensors/boreas:calib_file",
+        "//sensors/mulran",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
+
+# OpenSequence: detects a folder's dataset (Boreas, RADIATE, Oxford, MulRan) and opens it.
 cc_library(
     name = "open_sequence",
     srcs = ["open_sequence.cc"],
     hdrs = ["open_sequence.h"],
     deps = [
         ":boreas_folder",
+        ":mulran_folder",
         ":oxford_folder",
         ":sequence",
         "//core/base:result",

@@ -4,6 +4,7 @@
 
 #include "sensors/radiate/radiate_folder.h"
 #include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/mulran_folder.h"
 #include "sensors/sequence/oxford_folder.h"
 
 namespace whiteout::sensors {
@@ -43,6 +44,16 @@ Result<OpenedSequence> OpenSequenceDescribed(const fs::path& dir) {
     out.sequence = std::move(seq).value();
     return out;
   }
+  if (MulranFolder::Detect(dir)) {
+    auto seq = MulranFolder::Open(dir);
+    if (!seq.ok()) return seq.error();
+    out.layout = DatasetLayout::kMulran;
+    out.radar_model = (*seq)->RadarModel().Describe();
+    out.lidar_model = (*seq)->LidarModel().Describe();
+    out.warnings = (*seq)->Warnings();
+    out.sequence = std::move(seq).value();
+    return out;
+  }
   if (LooksLikeBoreas(dir)) {
     auto seq = BoreasFolder::Open(dir);
     if (!seq.ok()) return seq.error();
@@ -55,7 +66,8 @@ Result<OpenedSequence> OpenSequenceDescribed(const fs::path& dir) {
   return Error{dir.string() + ": not a dataset folder whiteout reads: expected a Boreas " +
                "sequence (calib/, applanix/, lidar/, radar/), a RADIATE sequence " +
                "(Navtech_Polar.txt, velo_lidar.txt, default-calib.yaml) or an Oxford Radar " +
-               "RobotCar sequence (radar/, velodyne_left/, radar.timestamps)"};
+               "RobotCar sequence (radar/, velodyne_left/, radar.timestamps) or a MulRan sequence " +
+               "(sensor_data/radar/polar/, sensor_data/Ouster/, global_pose.csv)"};
 }
 
 Result<std::unique_ptr<Sequence>> OpenSequence(const fs::path& dir) {
