@@ -128,3 +128,22 @@ cc_test(
         "@fmt",
     ],
 )
+
+# A simulated window of the real drive re-encoded in MulRan's layout (bare polar PNG,
+# KITTI-style Ouster .bin, global_pose.csv): lidar and radar odometry run on it unchanged.
+cc_test(
+    name = "mulran_odometry_test",
+    size = "medium",
+    srcs = ["mulran_odometry_test.cc"],
+    deps = [
+        "//apps/runner:odometry_runner",
+        "//sensors/boreas:calib_file",
+        "//sensors/model:sensors_yaml",
+        "//sensors/mulran",
+        "//sensors/sequence:open_sequence",
+        "//tests/support:simulated_window",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)
