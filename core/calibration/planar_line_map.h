@@ -1,0 +1,44 @@
+// A map seen from above: 2-D points, each with the normal of the line (a wall, a fence, a
+// pole's face) it lies on, for point-to-line residuals. Built from any point set (e.g. a
+// lidar map's upright structure projected to the ground plane); knows no sensor.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <span>
+#include <unordered_map>
+#include <vector>
+
+namespace whiteout::calibration {
+
+struct PlanarLineMapConfig {
+  double cell_m = 0.1;         // downsampling: one point (the centroid) per cell
+  double normal_radius_m = 0.5;  // PCA neighbourhood of each kept point
+  int min_neighbours = 5;
+  // Kept only where the neighbourhood is a line: smallest / largest eigenvalue below this
+  // (0.05: a 1 m wall segment with 5 cm of scatter either side).
+  double max_eigen_ratio = 0.05;
+};
+
+struct MapLinePoint {
+  Eigen::Vector2d p = Eigen::Vector2d::Zero();
+  Eigen::Vector2d n = Eigen::Vector2d::UnitX();  // unit line normal
+};
+
+class PlanarLineMap {
+ public:
+  static PlanarLineMap Build(std::span<const Eigen::Vector2d> points, const PlanarLineMapConfig& config = {});
+
+  // The map point nearest to q within max_distance_m (<= 1 m), or nullptr.
+  const MapLinePoint* Nearest(const Eigen::Vector2d& q, double max_distance_m) const;
+  size_t size() const { return points_.size(); }
+  std::span<const MapLinePoint> points() const { return points_; }
+
+ private:
+  static constexpr double kGridM = 1.0;  // lookup cells; Nearest searches 3 x 3 of them
+  static int64_t Key(int64_t ix, int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); }
+  std::vector<MapLinePoint> points_;
+  std::unordered_map<int64_t, std::vector<uint32_t>> grid_;
+};
+
+}  // namespace whiteout::calibration
