@@ -99,6 +99,7 @@ cc_binary(
     name = "whiteout",
     srcs = [
         "ablate_command.cc",
+        "calibrate_command.cc",
         "commands.cc",
         "eval_command.cc",
         "main.cc",
@@ -113,6 +114,8 @@ cc_binary(
         ":command",
         ":progress_printer",
         "//apps/runner:odometry_runner",
+        "//apps/runner:radar_lidar_calibration",
+        "//sensors/boreas:calib_file",
         "//core/pipeline",
         "//apps/runner:repeat_runner",
         "//apps/runner:simulated_odometry",

@@ -14,6 +14,7 @@ int RunTeachCommand(int argc, char** argv);
 int RunRepeatCommand(int argc, char** argv);
 int RunReportCommand(int argc, char** argv);
 int RunExportCommand(int argc, char** argv);
+int RunCalibrateCommand(int argc, char** argv);
 
 std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
@@ -29,6 +30,8 @@ std::span<const Command> AllCommands() {
       {"report", "one offline HTML page of a results folder (plots, the paper's tables)",
        RunReportCommand},
       {"export", "write a map, a scan or a trajectory as PLY (Open3D)", RunExportCommand},
+      {"calibrate", "radar-lidar: the radar-to-lidar extrinsic (x, y, yaw) from a drive, with its "
+                    "standard deviation", RunCalibrateCommand},
   };
   return kCommands;
 }

@@ -147,3 +147,20 @@ cc_test(
         "@fmt",
     ],
 )
+
+# whiteout calibrate radar-lidar's estimator: an injected radar extrinsic error undone on a
+# simulated drive with a turn; the real RADIATE fog folder reported as not observable.
+cc_test(
+    name = "calibrate_radar_lidar_test",
+    size = "large",
+    srcs = ["calibrate_radar_lidar_test.cc"],
+    deps = [
+        "//apps/runner:radar_lidar_calibration",
+        "//apps/runner:simulated_odometry",
+        "//sensors/sequence:open_sequence",
+        "//tests/support:shared_data",
+        "//tests/support:simulated_window",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)

@@ -117,3 +117,21 @@ cc_library(
         "//sensors/sequence",
     ],
 )
+
+# The radar-to-lidar extrinsic from a drive: lidar odometry map, motion-compensated radar
+# targets, core/calibration's batch least squares (`whiteout calibrate radar-lidar`).
+cc_library(
+    name = "radar_lidar_calibration",
+    srcs = ["radar_lidar_calibration.cc"],
+    hdrs = ["radar_lidar_calibration.h"],
+    deps = [
+        ":odometry_runner",
+        "//core/base:result",
+        "//core/calibration",
+        "//core/estimation:doppler",
+        "//core/estimation:wnoa_trajectory",
+        "//core/geometry",
+        "//core/pipeline",
+        "//sensors/sequence",
+    ],
+)

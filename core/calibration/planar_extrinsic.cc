@@ -12,27 +12,29 @@ namespace {
 
 // r = n^T (A (R(dyaw) b + t) - m) with A the rig pose and (t, dyaw) the correction.
 struct PointToLine {
-  PointToLine(const Eigen::Vector3d& rig, const Eigen::Vector2d& b, const MapLinePoint& m)
-      : ax(rig.x()), ay(rig.y()), ca(std::cos(rig.z())), sa(std::sin(rig.z())), b(b), m(m.p), n(m.n) {}
+  PointToLine(const Eigen::Vector3d& rig, const Eigen::Vector2d& b, const Eigen::Vector2d& o, const MapLinePoint& m)
+      : ax(rig.x()), ay(rig.y()), ca(std::cos(rig.z())), sa(std::sin(rig.z())), b(b), o(o), m(m.p), n(m.n) {}
 
   template <typename T>
-  bool operator()(const T* d, T* residual) const {
+  bool operator()(const T* d, const T* range_bias, T* residual) const {
     const T c = ceres::cos(d[2]), s = ceres::sin(d[2]);
-    const T rx = c * b.x() - s * b.y() + d[0];
-    const T ry = s * b.x() + c * b.y() + d[1];
+    // The point moved along its ray by the range bias.
+    const Eigen::Vector2d ray = (b - o).normalized();
+    const T bx = b.x() + range_bias[0] * ray.x(), by = b.y() + range_bias[0] * ray.y();
+    const T rx = c * bx - s * by + d[0];
+    const T ry = s * bx + c * by + d[1];
     const T qx = ca * rx - sa * ry + ax, qy = sa * rx + ca * ry + ay;
     residual[0] = n.x() * (qx - m.x()) + n.y() * (qy - m.y());
     return true;
   }
 
   double ax, ay, ca, sa;
-  Eigen::Vector2d b, m, n;
+  Eigen::Vector2d b, o, m, n;
 };
 
-Eigen::Vector2d Place(const PlanarObservation& o, const double* d) {
+Eigen::Vector2d Place(const PlanarObservation& o, const Eigen::Vector2d& b, const double* d) {
   const double c = std::cos(d[2]), s = std::sin(d[2]);
-  const Eigen::Vector2d r(c * o.point_rig.x() - s * o.point_rig.y() + d[0],
-                          s * o.point_rig.x() + c * o.point_rig.y() + d[1]);
+  const Eigen::Vector2d r(c * b.x() - s * b.y() + d[0], s * b.x() + c * b.y() + d[1]);
   const double ca = std::cos(o.rig_pose.z()), sa = std::sin(o.rig_pose.z());
   return {ca * r.x() - sa * r.y() + o.rig_pose.x(), sa * r.x() + ca * r.y() + o.rig_pose.y()};
 }
@@ -53,6 +55,7 @@ Result<PlanarExtrinsicEstimate> EstimatePlanarExtrinsic(std::span<const PlanarOb
   if (map.size() == 0) return Error{"planar extrinsic: the map has no line points"};
   if (config.max_distance_m.empty()) return Error{"planar extrinsic: no association gates"};
   double d[3] = {0.0, 0.0, 0.0};
+  double range_bias[1] = {0.0};
   PlanarExtrinsicEstimate out;
   out.num_observations = observations.size();
   std::unique_ptr<ceres::Problem> problem;
@@ -62,14 +65,20 @@ Result<PlanarExtrinsicEstimate> EstimatePlanarExtrinsic(std::span<const PlanarOb
     po.loss_function_ownership = ceres::TAKE_OWNERSHIP;
     problem = std::make_unique<ceres::Problem>(po);
     problem->AddParameterBlock(d, 3);
+    problem->AddParameterBlock(range_bias, 1);
+    if (!config.estimate_range_bias) problem->SetParameterBlockConstant(range_bias);
     residuals.clear();
     size_t matched = 0;
     for (const PlanarObservation& o : observations) {
-      const MapLinePoint* m = map.Nearest(Place(o, d), gate);
+      const Eigen::Vector2d q = Place(o, o.point_rig, d);
+      const MapLinePoint* m = map.Nearest(q, gate);
       if (!m) continue;
+      const Eigen::Vector2d ray = q - Place(o, o.origin_rig, d);
+      if (std::abs(ray.dot(m->n)) < config.min_ray_normal_cos * ray.norm()) continue;
       ++matched;
-      auto* cost = new ceres::AutoDiffCostFunction<PointToLine, 1, 3>(new PointToLine(o.rig_pose, o.point_rig, *m));
-      problem->AddResidualBlock(cost, new ceres::CauchyLoss(config.cauchy_scale_m), d);
+      auto* cost = new ceres::AutoDiffCostFunction<PointToLine, 1, 3, 1>(
+          new PointToLine(o.rig_pose, o.point_rig, o.origin_rig, *m));
+      problem->AddResidualBlock(cost, new ceres::CauchyLoss(config.cauchy_scale_m), d, range_bias);
     }
     out.num_matched = matched;
     if (matched < config.min_matches) {
@@ -87,6 +96,7 @@ Result<PlanarExtrinsicEstimate> EstimatePlanarExtrinsic(std::span<const PlanarOb
     out.final_cost = summary.final_cost;
   }
   out.correction = Eigen::Vector3d(d[0], d[1], d[2]);
+  out.range_bias_m = range_bias[0];
 
   // The residuals' robust spread, for the covariance's scale (Ceres' is for unit residuals).
   double cost = 0.0;

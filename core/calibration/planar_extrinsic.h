@@ -24,6 +24,8 @@ namespace whiteout::calibration {
 struct PlanarObservation {
   Eigen::Vector3d rig_pose = Eigen::Vector3d::Zero();  // x, y, yaw of the rig in the map
   Eigen::Vector2d point_rig = Eigen::Vector2d::Zero();  // the point via the nominal extrinsic
+  // Where the ray to the point starts (the sensor, via the nominal extrinsic), rig frame.
+  Eigen::Vector2d origin_rig = Eigen::Vector2d::Zero();
   int group = 0;  // observations sharing a scan (for the per-scan count); not used in the cost
 };
 
@@ -32,8 +34,17 @@ struct PlanarExtrinsicConfig {
   // admits a 1 deg / 10 cm error at 40 m (0.8 m), the last a few radar bins.
   std::vector<double> max_distance_m = {1.0, 0.7, 0.5, 0.35, 0.25, 0.25};
   double cauchy_scale_m = 0.15;  // about two Navtech bins of range spread
+  // Only points whose ray meets its map line within acos(this) of the normal: a beam
+  // grazing a wall returns first from the beam's near edge, short of the ray's centre
+  // (on simulated Navtech scans grazing targets biased the lateral offset by 3-5 cm).
+  double min_ray_normal_cos = 0.5;
+  // Also solve a constant bias of the observed ranges (a detector's peak centroid off the
+  // surface), which otherwise leaks into the offset where the scene is not symmetric. Off
+  // by default: on the simulated drive it came out at -1.6 cm and left the lateral offset
+  // as it was.
+  bool estimate_range_bias = false;
   int max_solver_iterations = 50;
-  size_t min_matches = 300;
+  size_t min_matches = 100;  // below it no estimate at all (an error), let alone a calibration
   // An estimate with a larger standard deviation is not a calibration: the drive did not
   // constrain that direction (a straight road with only parallel walls, too few targets).
   // A quarter of the accuracy asked of it (2 cm, 0.1 deg), since the standard deviation
@@ -47,6 +58,7 @@ struct PlanarExtrinsicEstimate {
   Eigen::Vector3d correction = Eigen::Vector3d::Zero();  // dx, dy (m), dyaw (rad) in the rig frame
   Eigen::Matrix3d covariance = Eigen::Matrix3d::Zero();
   Eigen::Vector3d stddev = Eigen::Vector3d::Zero();
+  double range_bias_m = 0.0;  // when estimated
   size_t num_observations = 0, num_matched = 0;
   double residual_sigma_m = 0.0;  // robust spread (1.4826 MAD) of the matched residuals
   double final_cost = 0.0;

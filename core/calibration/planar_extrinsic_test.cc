@@ -45,7 +45,11 @@ std::vector<PlanarObservation> Observe(const std::vector<Wall>& walls, const std
       if (q.norm() > 40.0 || q.norm() < 2.0) continue;
       Eigen::Vector2d b = ApplyInverse(D_true, q);
       b += b.normalized() * noise(rng);
-      out.push_back({A, b, group});
+      PlanarObservation o;
+      o.rig_pose = A;
+      o.point_rig = b;
+      o.group = group;
+      out.push_back(o);
     }
     ++group;
   }
@@ -92,7 +96,9 @@ TEST_CASE("a straight drive between parallel walls leaves x unobservable: said s
 TEST_CASE("planar extrinsic errors") {
   const auto map = PlanarLineMap::Build(Sample({{{0, 0}, {10, 0}}}, 0.05));
   CHECK(!EstimatePlanarExtrinsic({}, map).ok());
-  std::vector<PlanarObservation> far = {{Eigen::Vector3d(0, 100, 0), Eigen::Vector2d(1, 1), 0}};
+  std::vector<PlanarObservation> far(1);
+  far[0].rig_pose = Eigen::Vector3d(0, 100, 0);
+  far[0].point_rig = Eigen::Vector2d(1, 1);
   auto r = EstimatePlanarExtrinsic(far, map);
   REQUIRE(!r.ok());
   CHECK(r.error().message.find("within") != std::string::npos);

@@ -12,12 +12,13 @@
 namespace whiteout::calibration {
 
 struct PlanarLineMapConfig {
-  double cell_m = 0.1;         // downsampling: one point (the centroid) per cell
-  double normal_radius_m = 0.5;  // PCA neighbourhood of each kept point
+  double cell_m = 0.1;           // downsampling: one point (the centroid) per cell
+  double normal_radius_m = 1.0;  // PCA neighbourhood of each kept point
   int min_neighbours = 5;
   // Kept only where the neighbourhood is a line: smallest / largest eigenvalue below this
-  // (0.05: a 1 m wall segment with 5 cm of scatter either side).
-  double max_eigen_ratio = 0.05;
+  // (0.1: a 2 m facade stretch 0.3 m deep with its recesses and pilasters; on a simulated
+  // street 0.05 at 0.5 m kept 2601 line points of 8 M lidar points, this 7275).
+  double max_eigen_ratio = 0.1;
 };
 
 struct MapLinePoint {

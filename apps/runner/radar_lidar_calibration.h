@@ -1,0 +1,59 @@
+// The radar-to-lidar extrinsic (x, y, yaw) from a drive: lidar odometry over the sequence
+// gives the robot's trajectory, and the raw sweeps placed along it a map (the points in a
+// band about the radar's height, seen from above as a calibration::PlanarLineMap); every radar target (BFAR /
+// K-strongest as the radar preprocessing gives them) is motion-compensated along that
+// trajectory at its own time, Doppler-corrected with the lidar's velocity, and placed
+// through the nominal extrinsic; core/calibration solves the correction by batch least
+// squares. The sequence's calibration is the starting point (and the lidar's is trusted).
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+
+#include "apps/runner/odometry_config.h"
+#include "core/base/result.h"
+#include "core/calibration/planar_extrinsic.h"
+#include "core/geometry/se3.h"
+#include "sensors/sequence/sequence.h"
+
+namespace whiteout::runner {
+
+struct RadarLidarCalibrationConfig {
+  OdometryRunConfig lidar = OdometryRunConfig::Lidar();
+  OdometryRunConfig radar = OdometryRunConfig::Radar();
+  // Lidar map points kept: a height band about the radar's (the Navtech's 1.8 deg
+  // elevation beam spans +-1.3 m at 40 m), its floor clear of the ground (the radar sits
+  // about 2 m above the road on the Boreas car).
+  double band_below_m = 1.0;
+  double band_above_m = 1.5;
+  double max_target_range_m = 60.0;  // lidar features are cropped at 60 m (LidarPreprocessConfig)
+  calibration::PlanarLineMapConfig map;
+  calibration::PlanarExtrinsicConfig solve;
+};
+
+struct RadarLidarCalibration {
+  calibration::PlanarExtrinsicEstimate estimate;  // correction in the vehicle frame
+  geometry::SE3 T_radar_lidar_before, T_radar_lidar_after;
+  size_t lidar_frames = 0, radar_frames = 0, lidar_failed = 0, map_points = 0;
+  double path_m = 0.0, turned_deg = 0.0;  // of the lidar trajectory
+};
+
+struct CalibrationProgress {
+  std::string stage;  // "lidar odometry", "lidar map", "radar targets"
+  size_t done = 0, total = 0;
+};
+
+// Errors: no lidar or no radar frames, a frame that cannot be read, a failed solve.
+Result<RadarLidarCalibration> CalibrateRadarLidar(
+    const sensors::Sequence& seq, const RadarLidarCalibrationConfig& config = {},
+    const std::function<void(const CalibrationProgress&)>& progress = {});
+
+// The planar part of T_radar_lidar for printing: the lidar's x, y in the radar frame and
+// the yaw between them (radar z down: yaw about the radar's z).
+struct PlanarTransform {
+  double x_m = 0, y_m = 0, yaw_deg = 0;
+};
+PlanarTransform PlanarPart(const geometry::SE3& T_radar_lidar);
+
+}  // namespace whiteout::runner
