@@ -9,6 +9,9 @@
 // Oxford/Boreas PNG's 11 bytes a row). Angle 0 is forward and the angle grows
 // clockwise seen from above (the script draws t = 0 up and t = 90 deg to the right),
 // the Navtech's turn, which is the Boreas radar frame's encoder direction (z down).
+// The script's 1-based loop puts the first column at 0.9 deg, whiteout at 0: MulRan does
+// not say which, so the radar's yaw is uncertain by one azimuth (0.9 deg), which
+// `whiteout calibrate radar-lidar` on a MulRan drive with turns would show.
 // MulRan's file player publishes the image with the file's stamp as the only time.
 #pragma once
 
