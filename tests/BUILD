@@ -157,3 +157,39 @@ cc_test(
         "@fmt",
     ],
 )
+
+# A simulated window of the real drive re-encoded in MulRan's layout (bare polar PNG,
+# KITTI-style Ouster .bin, global_pose.csv): lidar and radar odometry run on it unchanged.
+cc_test(
+    name = "mulran_odometry_test",
+    size = "medium",
+    srcs = ["mulran_odometry_test.cc"],
+    deps = [
+        "//apps/runner:odometry_runner",
+        "//sensors/boreas:calib_file",
+        "//sensors/model:sensors_yaml",
+        "//sensors/mulran",
+        "//sensors/sequence:open_sequence",
+        "//tests/support:simulated_window",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)
+
+# whiteout calibrate radar-lidar's estimator: an injected radar extrinsic error undone on a
+# simulated drive with a turn; the real RADIATE fog folder reported as not observable.
+cc_test(
+    name = "calibrate_radar_lidar_test",
+    size = "large",
+    srcs = ["calibrate_radar_lidar_test.cc"],
+    deps = [
+        "//apps/runner:radar_lidar_calibration",
+        "//apps/runner:simulated_odometry",
+        "//sensors/sequence:open_sequence",
+        "//tests/support:shared_data",
+        "//tests/support:simulated_window",
+        "//third_party:doctest_main",
+        "@fmt",
+    ],
+)
