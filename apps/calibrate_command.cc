@@ -73,10 +73,9 @@ int RunRadarLidar(int argc, char** argv) {
   const auto before = runner::PlanarPart(result->T_radar_lidar_before);
   const auto after = runner::PlanarPart(result->T_radar_lidar_after);
   fmt::print("drive: {} lidar frames ({} not registered), {:.1f} m, turned {:.1f} deg; {} radar frames, "
-             "{} targets, {} matched to {} map line points (residual sigma {:.3f} m, range bias {:+.3f} m)\n",
+             "{} targets, {} matched to {} map line points (residual sigma {:.3f} m)\n",
              result->lidar_frames, result->lidar_failed, result->path_m, result->turned_deg,
-             result->radar_frames, e.num_observations, e.num_matched, result->map_points, e.residual_sigma_m,
-             e.range_bias_m);
+             result->radar_frames, e.num_observations, e.num_matched, result->map_points, e.residual_sigma_m);
   fmt::print("correction of the radar in the vehicle frame: dx {:+.4f} +- {:.4f} m, dy {:+.4f} +- {:.4f} m, "
              "dyaw {:+.4f} +- {:.4f} deg\n",
              e.correction.x(), e.stddev.x(), e.correction.y(), e.stddev.y(), e.correction.z() * kRadToDeg,
