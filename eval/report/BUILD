@@ -31,6 +31,7 @@ cc_library(
         "results_folder.cc",
         "run_config.cc",
         "run_log.cc",
+        "scan_deskew.cc",
     ],
     hdrs = [
         "localization_section.h",
@@ -41,10 +42,13 @@ cc_library(
         "results_folder.h",
         "run_config.h",
         "run_log.h",
+        "scan_deskew.h",
     ],
     deps = [
         ":teach_vertex_poses",
         "//core/base:atomic_file",
+        "//core/estimation:ct_icp",
+        "//core/estimation:doppler",
         "//core/base:result",
         "//core/map",
         "//eval:localization_file",
@@ -83,4 +87,14 @@ cc_test(
     size = "small",
     srcs = ["run_log_test.cc"],
     deps = [":report", "//third_party:doctest_main"],
+)
+
+cc_test(
+    name = "scan_deskew_test",
+    srcs = ["scan_deskew_test.cc"],
+    deps = [
+        ":report",
+        "//core/estimation:doppler",
+        "//third_party:doctest_main",
+    ],
 )

@@ -6,7 +6,9 @@
 #include "core/map/map_io.h"
 #include "core/map/map_storage.h"
 #include "eval/localization_file.h"
+#include "core/estimation/ct_icp.h"
 #include "eval/report/internal/json_writer.h"
+#include "eval/report/scan_deskew.h"
 #include "eval/report/teach_vertex_poses.h"
 #include "sensors/boreas/pose_csv.h"
 #include "sensors/radar/radar_detect.h"
@@ -84,27 +86,44 @@ size_t WriteThinned(const std::vector<Point>& points, size_t max_points, Fn xy, 
   return n;
 }
 
-// The live scan in its own sensor frame: lidar points as recorded, radar CFAR targets.
-Result<std::vector<Eigen::Vector3d>> LiveScan(const sensors::BoreasFolder& seq,
-                                              const std::string& live, int64_t t_us) {
+struct LiveScanPoints {
+  std::vector<Eigen::Vector3d> points;  // sensor frame at the scan's stamp
+  bool deskewed = false;                // false: no recorded velocity at the stamp
+};
+
+// The live scan in the sensor frame at its stamp, as the pipeline sees it: lidar points as
+// recorded, radar CFAR targets; each motion-compensated (radar also Doppler-corrected, with
+// the pipeline's Doppler constant) by the drive's recorded velocity at the stamp.
+Result<LiveScanPoints> LiveScan(const sensors::BoreasFolder& seq, const std::string& live,
+                                int64_t t_us) {
   const sensors::Sensor s = live == "radar" ? sensors::Sensor::kRadar : sensors::Sensor::kLidar;
   const auto times = seq.FrameTimes(s);
   const auto it = std::lower_bound(times.begin(), times.end(), t_us);
   if (it == times.end() || *it != t_us)
     return Error{seq.Path().string() + ": no " + live + " scan stamped " + std::to_string(t_us)};
   const size_t index = static_cast<size_t>(it - times.begin());
-  std::vector<Eigen::Vector3d> out;
+  std::vector<TimedPoint> timed;
+  double beta = 0.0;
   if (s == sensors::Sensor::kLidar) {
     auto scan = seq.Lidar(index);
     if (!scan.ok()) return scan.error();
-    for (const auto& p : scan->points) out.emplace_back(p.x, p.y, p.z);
+    for (const auto& p : scan->points) timed.push_back({Eigen::Vector3d(p.x, p.y, p.z), p.t});
   } else {
     auto scan = seq.Radar(index);
     if (!scan.ok()) return scan.error();
     auto targets = radar::DetectRadarTargets(*scan);
     if (!targets.ok()) return Error{seq.RadarPath(index).string() + ": " + targets.error().message};
-    for (const auto& p : targets->points) out.push_back(p.position.cast<double>());
+    for (const auto& p : targets->points) timed.push_back({p.position.cast<double>(), p.dt_s});
+    beta = estimation::CtIcpConfig::Radar().doppler_beta;
   }
+  LiveScanPoints out;
+  for (const boreas::PoseRecord& rec : seq.GroundTruth(s)) {
+    if (rec.t_us != t_us) continue;
+    out.points = DeskewScan(timed, rec, beta);
+    out.deskewed = true;
+    return out;
+  }
+  for (const TimedPoint& p : timed) out.points.push_back(p.q_s);
   return out;
 }
 
@@ -172,7 +191,7 @@ Status WriteScanOnSubmap(const ResultsFolder& folder, JsonWriter* w) {
         w);
     w->Key("scan");
     const size_t n_scan = WriteThinned(
-        *scan, kMaxScanPoints,
+        scan->points, kMaxScanPoints,
         [&](const Eigen::Vector3d& p) -> std::optional<Eigen::Vector3d> {
           const Eigen::Vector3d q = T_vertex_s2 * p;
           if (!q.allFinite() || std::abs(q.x()) > kSubmapHalfWidthM ||
@@ -183,6 +202,7 @@ Status WriteScanOnSubmap(const ResultsFolder& folder, JsonWriter* w) {
         w);
     w->Key("submap_points").Int(static_cast<long long>(n_map));
     w->Key("scan_points").Int(static_cast<long long>(n_scan));
+    w->Key("scan_deskewed").Bool(scan->deskewed);
     return Ok{};
   }
   return Error{reasons.empty() ? "no localization file to take a live scan from" : reasons};
