@@ -32,38 +32,31 @@ int AgentsNearby(const sim::SimulatedSequence& seq) {
   return n;
 }
 
-TEST_CASE("lidar odometry with traffic on a simulated window of the real drive") {
-  const auto seq = testing::SimulatedWindow(600.0, 130.0, WithTraffic(true));
+// Odometry over a window with traffic: no frame fails, drift within the given bounds.
+void CheckOdometryWithTraffic(bool with_lidar, const runner::OdometryRunConfig& config,
+                              const char* name, double max_t_err_percent, double max_r_err) {
+  const auto seq = testing::SimulatedWindow(600.0, 130.0, WithTraffic(with_lidar));
   const int nearby = AgentsNearby(*seq);
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Lidar());
+  auto score = runner::ScoreOdometry(*seq, config);
   REQUIRE_MESSAGE(score.ok(), score.error().message);
   const auto& e = score->metric.error;
-  fmt::print("lidar with traffic ({} agents within 60 m mid-window): {} frames, {} failed, {:.3f} % "
+  fmt::print("{} with traffic ({} agents within 60 m mid-window): {} frames, {} failed, {:.3f} % "
              "{:.4f} deg/100m over {} segments\n",
-             nearby, score->num_frames, score->num_failed, e.t_err_percent, e.r_err_deg_per_100m(),
-             e.num_segments);
+             name, nearby, score->num_frames, score->num_failed, e.t_err_percent,
+             e.r_err_deg_per_100m(), e.num_segments);
   CHECK(nearby >= 2);
   CHECK(score->num_failed == 0);
   CHECK(e.num_segments > 0);
-  CHECK(e.t_err_percent < 2.0);
-  CHECK(e.r_err_deg_per_100m() < 1.0);
+  CHECK(e.t_err_percent < max_t_err_percent);
+  CHECK(e.r_err_deg_per_100m() < max_r_err);
+}
+
+TEST_CASE("lidar odometry with traffic on a simulated window of the real drive") {
+  CheckOdometryWithTraffic(true, runner::OdometryRunConfig::Lidar(), "lidar", 2.0, 1.0);
 }
 
 TEST_CASE("radar odometry with traffic on a simulated window of the real drive") {
-  const auto seq = testing::SimulatedWindow(600.0, 130.0, WithTraffic(false));
-  const int nearby = AgentsNearby(*seq);
-  auto score = runner::ScoreOdometry(*seq, runner::OdometryRunConfig::Radar());
-  REQUIRE_MESSAGE(score.ok(), score.error().message);
-  const auto& e = score->metric.error;
-  fmt::print("radar with traffic ({} agents within 60 m mid-window): {} frames, {} failed, {:.3f} % "
-             "{:.4f} deg/100m over {} segments\n",
-             nearby, score->num_frames, score->num_failed, e.t_err_percent, e.r_err_deg_per_100m(),
-             e.num_segments);
-  CHECK(nearby >= 2);
-  CHECK(score->num_failed == 0);
-  CHECK(e.num_segments > 0);
-  CHECK(e.t_err_percent < 3.0);
-  CHECK(e.r_err_deg_per_100m() < 1.5);
+  CheckOdometryWithTraffic(false, runner::OdometryRunConfig::Radar(), "radar", 3.0, 1.5);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <vector>
 
+#include "sim/world/internal/embree_ray.h"
 #include "sim/world/internal/mesh_builder.h"
 #include "sim/world/materials.h"
 #include "sim/world/traffic_geometry.h"
@@ -156,21 +157,9 @@ std::optional<SurfaceHit> SweepScene::FirstHit(const Eigen::Vector3f& o, const E
   if (!impl_->scene) return hit;
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = o.x();
-  rh.ray.org_y = o.y();
-  rh.ray.org_z = o.z();
-  rh.ray.dir_x = d.x();
-  rh.ray.dir_y = d.y();
-  rh.ray.dir_z = d.z();
-  rh.ray.tnear = near_m;
-  rh.ray.tfar = hit ? float(hit->range_m) : far_m;
-  rh.ray.time = impl_->RayTime(t_s);
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  // Only a moving agent nearer than the static hit can take its place.
+  RTCRayHit rh = internal::MakeRayHit(o, d, near_m, hit ? float(hit->range_m) : far_m,
+                                      impl_->RayTime(t_s));
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return hit;
   SurfaceHit moving;

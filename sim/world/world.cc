@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "sim/world/internal/layout.h"
+#include "sim/world/internal/embree_ray.h"
 #include "sim/world/internal/mesh_builder.h"
 #include "sim/world/internal/route_frame.h"
 #include "sim/world/materials.h"
@@ -161,21 +162,7 @@ std::optional<SurfaceHit> World::FirstHit(const Eigen::Vector3f& origin_local,
                                           float far_m) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rh;
-  rh.ray.org_x = origin_local.x();
-  rh.ray.org_y = origin_local.y();
-  rh.ray.org_z = origin_local.z();
-  rh.ray.dir_x = dir_unit.x();
-  rh.ray.dir_y = dir_unit.y();
-  rh.ray.dir_z = dir_unit.z();
-  rh.ray.tnear = near_m;
-  rh.ray.tfar = far_m;
-  rh.ray.time = 0;
-  rh.ray.mask = 0xFFFFFFFFu;
-  rh.ray.id = 0;
-  rh.ray.flags = 0;
-  rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rh = internal::MakeRayHit(origin_local, dir_unit, near_m, far_m, 0);
   rtcIntersect1(impl_->scene, &context, &rh);
   if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
   Eigen::Vector3f n(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z);

@@ -10,6 +10,7 @@ cc_library(
         "route_frame.cc",
     ],
     hdrs = [
+        "embree_ray.h",
         "layout.h",
         "mesh_builder.h",
         "route_frame.h",
@@ -19,5 +20,6 @@ cc_library(
         "//sim/world:random",
         "//sim/world:world_types",
         "@eigen",
+        "@embree",
     ],
 )
