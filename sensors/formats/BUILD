@@ -24,3 +24,14 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# An 8-bit grey PNG (polar radar images of RADIATE and MulRan) with errors naming the file.
+cc_library(
+    name = "gray8_png",
+    srcs = ["gray8_png.cc"],
+    hdrs = ["gray8_png.h"],
+    deps = [
+        "//core/base:result",
+        "@opencv",
+    ],
+)

@@ -20,6 +20,7 @@ cc_library(
         "//core/geometry",
         "//sensors/boreas:types",
         "//sensors/model:sensor_model",
+        "//sensors/formats:gray8_png",
         "@opencv",
     ],
 )

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "core/base/atomic_file.h"
+#include "sensors/formats/gray8_png.h"
 
 namespace whiteout::mulran {
 
@@ -15,19 +16,9 @@ Result<boreas::RadarScan> ReadMulranPolarPng(const std::filesystem::path& png, i
                                              const sensors::RadarModel& model) {
   const std::string where = png.string();
   if (Status s = sensors::ValidateRadarModel(model, where); !s.ok()) return s.error();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(png, ec)) return Error{where + ": no such file"};
-  cv::Mat img;
-  try {
-    img = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return Error{where + ": cannot decode PNG: " + e.what()};
-  }
-  if (img.empty()) return Error{where + ": cannot decode as an image"};
-  if (img.type() != CV_8UC1) {
-    return Error{where + ": expected an 8-bit single-channel PNG (MulRan polar), got " +
-                 std::to_string(img.channels()) + " channel(s) of depth code " + std::to_string(img.depth())};
-  }
+  auto read = sensors::ReadGray8Png(png, "MulRan polar");
+  if (!read.ok()) return read.error();
+  const cv::Mat img = std::move(*read);
   if ((model.num_bins > 0 && img.rows != model.num_bins) ||
       (model.num_azimuths > 0 && img.cols != model.num_azimuths)) {
     return Error{where + ": expected " + std::to_string(model.num_bins) + " rows (range bins) x " +

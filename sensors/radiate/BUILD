@@ -18,6 +18,7 @@ cc_library(
     deps = [
         "//core/base:result",
         "//sensors/boreas:types",
+        "//sensors/formats:gray8_png",
         "@opencv",
     ],
 )

@@ -6,24 +6,17 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "sensors/formats/gray8_png.h"
+
 namespace whiteout::radiate {
 
 Result<boreas::RadarScan> ReadPolarScan(const std::filesystem::path& png, int64_t stamp_us,
                                         int64_t sweep_period_us) {
   const std::string where = png.string();
   if (sweep_period_us <= 0) return Error{where + ": sweep period must be positive"};
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(png, ec)) return Error{where + ": no such file"};
-  cv::Mat img;
-  try {
-    img = cv::imread(png.string(), cv::IMREAD_UNCHANGED);
-  } catch (const cv::Exception& e) {
-    return Error{where + ": cannot decode PNG: " + e.what()};
-  }
-  if (img.empty()) return Error{where + ": cannot decode as an image"};
-  if (img.type() != CV_8UC1)
-    return Error{where + ": expected an 8-bit single-channel PNG, got " + std::to_string(img.channels()) +
-                 " channel(s) of depth code " + std::to_string(img.depth())};
+  auto read = sensors::ReadGray8Png(png, "RADIATE Navtech_Polar");
+  if (!read.ok()) return read.error();
+  const cv::Mat img = std::move(*read);
   if (img.rows != kRadiateRangeBins || img.cols != kRadiateAzimuths)
     return Error{where + ": expected " + std::to_string(kRadiateRangeBins) + " rows (range bins) x " +
                  std::to_string(kRadiateAzimuths) + " columns (azimuths), got " + std::to_string(img.rows) +
