@@ -109,6 +109,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   v("loss_k", c.icp.loss.k);
   v("max_iterations", c.icp.max_iterations);
   v("map_voxel_size_m", c.map_voxel_size_m);
+  v("source_voxel_m", c.source_voxel_m);
   v("min_matched_fraction", c.min_matched_fraction);
   v("min_structure_matched_fraction", c.min_structure_matched_fraction);
   v("max_weakest_sigma_m", c.max_weakest_sigma_m);

@@ -23,3 +23,19 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+cc_library(
+    name = "voxel_subsample",
+    srcs = ["voxel_subsample.cc"],
+    hdrs = ["voxel_subsample.h"],
+    deps = [":point_cloud"],
+)
+
+cc_test(
+    name = "voxel_subsample_test",
+    srcs = ["voxel_subsample_test.cc"],
+    deps = [
+        ":voxel_subsample",
+        "//third_party:doctest_main",
+    ],
+)

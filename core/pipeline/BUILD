@@ -31,6 +31,7 @@ cc_library(
         "//core/base:result",
         "//core/cloud:point_cloud",
         "//core/cloud:voxel_hash_map",
+        "//core/cloud:voxel_subsample",
         "//core/estimation:ct_icp",
         "//core/estimation:icp",
         "//core/estimation:wnoa_trajectory",
@@ -62,6 +63,7 @@ cc_library(
     deps = [
         ":pipeline",
         ":yard_drive",
+        "//core/cloud:voxel_subsample",
         "//tests/support:test_dir",
         "//third_party:doctest_main",
     ],

@@ -26,6 +26,10 @@ namespace whiteout::pipeline {
 struct LocalizationConfig {
   estimation::IcpConfig icp;
   double map_voxel_size_m = 1.0;       // the submap's search grid; >= the pairing distance
+  // ICP iterates on one live point per voxel of this size (0: every point), then takes one
+  // last step on every point, so that the matched share, the information and the covariance
+  // the acceptance tests read are those of the whole scan.
+  double source_voxel_m = 0.0;
   double min_matched_fraction = 0.3;   // the paper's acceptance test (lidar)
   // Lidar: the same test on the points of upright structure alone (ground matches anywhere,
   // so a scan of somewhere else passes the plain fraction on its ground points).
@@ -215,6 +219,13 @@ class Localizer {
 
   // A converged search start's score (LocalizationConfig::search_score_gate_m), over source_.
   double SearchScore(const estimation::IcpResult& solved, const cloud::VoxelHashMap& grid) const;
+  // ICP of the live scan: iterations on sparse_source_, then (last_step_on_every_point) one
+  // step on source_; all of it on source_ when the scan is not subsampled.
+  Result<estimation::IcpResult> Solve(const estimation::IcpConfig& icp,
+                                      const cloud::VoxelHashMap& target,
+                                      const geometry::SE3& T_init,
+                                      const estimation::PosePrior& prior,
+                                      bool last_step_on_every_point) const;
 
   LocalizationConfig config_;
   const map::PoseGraph* map_;
@@ -225,6 +236,7 @@ class Localizer {
   SubmapGrids grids_;
   SubmapGrids wide_grids_;
   std::vector<Eigen::Vector3d> source_;
+  std::vector<Eigen::Vector3d> sparse_source_;  // empty: not subsampled
 };
 
 }  // namespace whiteout::pipeline

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "core/cloud/voxel_subsample.h"
 #include "core/pipeline/internal/yard_drive.h"
 #include "core/pipeline/teach.h"
 
@@ -65,6 +66,43 @@ TEST_CASE("the localizer registers a live scan to the vertex from a prior 0.3 m 
   CHECK(l.matched_fraction > 0.5);
   // The Hessian's covariance is far tighter than the prior's.
   CHECK(l.T_rm.covariance(0, 0) < 0.01 * 0.25);
+}
+
+TEST_CASE("iterating on one point per voxel, the localizer reports on every point") {
+  const OneVertexMap m = MakeMap();
+  const cloud::PointCloud scan = RobotFrameScan(m.drive, m.drive.T_robot_sensor);
+  // The subsample must drop most points, or this compares the full scan with itself.
+  REQUIRE(cloud::VoxelSubsample(scan, 1.0).size() * 2 < scan.size());
+  const SE3 T_r_yard =
+      SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
+  const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
+  const SE3 off = SE3::Exp((geometry::Vector6d() << 0.2, -0.2, 0.05, 0, 0, 0.01).finished()) * truth;
+  LocalizationConfig config = LocalizationConfig::LidarToLidar();
+  config.source_voxel_m = 0.0;
+  auto every = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  config.source_voxel_m = 1.0;
+  auto sparse = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(every.ok());
+  REQUIRE(sparse.ok());
+  const Localization a = every->Localize(scan, 0, Prior(off, 0.5, 0.05), false, 0);
+  const Localization b = sparse->Localize(scan, 0, Prior(off, 0.5, 0.05), false, 0);
+  REQUIRE_MESSAGE(a.localized(), a.reason);
+  REQUIRE_MESSAGE(b.localized(), b.reason);
+  CHECK(internal::TranslationError(b.T_rm.T, truth) < 0.01);
+  CHECK(internal::TranslationError(a.T_rm.T, b.T_rm.T) < 0.005);
+  // Shares, information and covariance of the whole scan: from the sparse points alone the
+  // variance would be about (points / kept) times larger.
+  CHECK(std::abs(a.matched_fraction - b.matched_fraction) < 0.02);
+  const double variance_ratio = b.T_rm.covariance(0, 0) / a.T_rm.covariance(0, 0);
+  CHECK(variance_ratio > 0.8);
+  CHECK(variance_ratio < 1.25);
+  CHECK(b.weakest_sigma_m / a.weakest_sigma_m == doctest::Approx(1.0).epsilon(0.1));
+  // Searching too.
+  const Localization s = sparse->Localize(scan, 0, Prior(truth, 0.5, 0.05), true, 2);
+  REQUIRE_MESSAGE(s.localized(), s.reason);
+  CHECK(internal::TranslationError(s.T_rm.T, truth) < 0.01);
+  config.source_voxel_m = -1.0;
+  CHECK_FALSE(Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor}).ok());
 }
 
 TEST_CASE("the localizer says why it did not localize") {
