@@ -110,6 +110,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   v("max_iterations", c.icp.max_iterations);
   v("map_voxel_size_m", c.map_voxel_size_m);
   v("source_voxel_m", c.source_voxel_m);
+  v("wide_grid_spacing_m", c.wide_grid_spacing_m);
   v("min_matched_fraction", c.min_matched_fraction);
   v("min_structure_matched_fraction", c.min_structure_matched_fraction);
   v("max_weakest_sigma_m", c.max_weakest_sigma_m);

@@ -54,6 +54,9 @@ LocalizationConfig LocalizationConfig::LidarToLidar() {
   c.icp.initial_gates = {1.0, 0.3};
   c.map_voxel_size_m = 1.0;
   c.initial_gates = {3.0, 1.0};
+  // The wide stage's cells are 3 m: points 0.5 m apart still put several on every patch of a
+  // facade, and a third of the 0.3 m submap's points in a plane.
+  c.wide_grid_spacing_m = 0.5;
   // One live point per map cell while iterating: on the demo's 300 m repeat the same RMSE
   // and consistency to the last digit shown (0.0027 / 0.0030 m, 0.248) at 65 against 111 ms
   // a frame (the last step on all 20,000 points keeps the acceptance figures).
@@ -117,6 +120,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
   if (!(c.map_voxel_size_m > 0.0)) return Error{"localization.map_voxel_size_m must be positive"};
   if (!(c.source_voxel_m >= 0.0) || !std::isfinite(c.source_voxel_m))
     return Error{"localization.source_voxel_m must be >= 0 (0: every point of the scan)"};
+  if (!(c.wide_grid_spacing_m >= 0.0) || !std::isfinite(c.wide_grid_spacing_m))
+    return Error{"localization.wide_grid_spacing_m must be >= 0 (0: every submap point)"};
   if (!(c.min_matched_fraction >= 0.0 && c.min_matched_fraction <= 1.0))
     return Error{"localization.min_matched_fraction must lie in [0, 1]"};
   if (c.initial_offsets < 0 || c.max_search_offsets < 0 || c.search_vertices < 0 ||
@@ -189,9 +194,15 @@ namespace {
 // Lidar submaps hold a point every 0.3 m: a 3 m cell of a facade holds ~100.
 constexpr int kMaxPointsPerCell = 256;
 
-std::unique_ptr<cloud::VoxelHashMap> MakeGrid(const cloud::PointCloud& points, double voxel_m) {
+// Two wide-stage results closer than this are one: the fine stage's convergence test stops at
+// 1 cm and 0.1 deg steps (Convergence), so it cannot tell them apart either.
+constexpr double kSameWideResultM = 0.01;
+constexpr double kSameWideResultRad = 0.1 * 3.14159265358979323846 / 180.0;
+
+std::unique_ptr<cloud::VoxelHashMap> MakeGrid(const cloud::PointCloud& points, double voxel_m,
+                                              double min_spacing_m = 0.0) {
   auto grid = std::make_unique<cloud::VoxelHashMap>(
-      cloud::VoxelHashMapConfig{voxel_m, kMaxPointsPerCell, 0.0});
+      cloud::VoxelHashMapConfig{voxel_m, kMaxPointsPerCell, min_spacing_m});
   for (const cloud::CloudPoint& p : points.points) {
     cloud::MapPoint mp;
     mp.position = p.position;
@@ -283,7 +294,7 @@ const cloud::VoxelHashMap& Localizer::SubmapGrids::For(map::VertexId m) {
   for (const auto& [id, grid] : grids_)
     if (id == m) return *grid;
   if (grids_.size() >= 4) grids_.pop_front();
-  grids_.emplace_back(m, MakeGrid(graph_->vertex(m).submap, voxel_m_));
+  grids_.emplace_back(m, MakeGrid(graph_->vertex(m).submap, voxel_m_, min_spacing_m_));
   return *grids_.back().second;
 }
 
@@ -296,7 +307,8 @@ Localizer::Localizer(const LocalizationConfig& config, const map::PoseGraph& map
       flatten_(live.name == "radar" && map.sensor()->name == "lidar"),
       wide_icp_(config.icp),
       grids_(&map, config.map_voxel_size_m),
-      wide_grids_(&map, std::max(config.map_voxel_size_m, config.initial_gates.max_pairing_dist_m)) {
+      wide_grids_(&map, std::max(config.map_voxel_size_m, config.initial_gates.max_pairing_dist_m),
+                  config.wide_grid_spacing_m) {
   wide_icp_.initial_gates = config.initial_gates;
   wide_icp_.first_num_steps = std::max(wide_icp_.first_num_steps, 10);
   // Far from the answer, Cauchy's k = 0.5 m would ignore the very pairs that pull it in.
@@ -453,15 +465,27 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
     // widely gated first and then regularly, and keep the one most points agree with.
     const cloud::VoxelHashMap& regular = flatten_ ? target : grids_.For(m);
     std::vector<std::pair<Eigen::Vector2d, double>> converged;  // position in m, matched
+    // Wide results already refined: starts that the wide stage brought to the same pose end
+    // in the same fine result, so it is computed once.
+    std::vector<std::pair<SE3, std::pair<Eigen::Vector2d, double>>> refined;
     for (int k = -search_offsets; k <= search_offsets; ++k) {
       const SE3 shift(geometry::SO3(), Eigen::Vector3d(k * lc.initial_offset_step_m, 0, 0));
       // The wide stage only brings the start into the fine stage's basin.
       auto wide = Solve(wide_icp_, target, T_mr_check.T * shift, pose_prior, false);
       if (!wide.ok()) continue;
+      const auto same = std::find_if(refined.begin(), refined.end(), [&](const auto& r) {
+        const geometry::Vector6d d = (wide->T_ts * r.first.Inverse()).Log();
+        return d.head<3>().norm() < kSameWideResultM && d.tail<3>().norm() < kSameWideResultRad;
+      });
+      if (same != refined.end()) {
+        converged.push_back(same->second);
+        continue;
+      }
       auto fine = Solve(lc.icp, regular, wide->T_ts, pose_prior, true);
       if (!fine.ok()) continue;
       const double score = SearchScore(*fine, regular);
       converged.emplace_back(fine->T_ts.Translation().head<2>(), score);
+      refined.emplace_back(wide->T_ts, converged.back());
       if (!solved.ok() || score > out.search_score) {
         solved = std::move(fine);
         out.search_score = score;

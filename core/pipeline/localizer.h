@@ -30,6 +30,9 @@ struct LocalizationConfig {
   // last step on every point, so that the matched share, the information and the covariance
   // the acceptance tests read are those of the whole scan.
   double source_voxel_m = 0.0;
+  // A search's wide stage (initial_gates, on cells of that size) keeps submap points at least
+  // this far apart (0: every point): it only has to bring a start into the fine stage's basin.
+  double wide_grid_spacing_m = 0.0;
   double min_matched_fraction = 0.3;   // the paper's acceptance test (lidar)
   // Lidar: the same test on the points of upright structure alone (ground matches anywhere,
   // so a scan of somewhere else passes the plain fraction on its ground points).
@@ -205,12 +208,14 @@ class Localizer {
   // chain, so a handful suffices).
   class SubmapGrids {
    public:
-    SubmapGrids(const map::PoseGraph* graph, double voxel_m) : graph_(graph), voxel_m_(voxel_m) {}
+    SubmapGrids(const map::PoseGraph* graph, double voxel_m, double min_spacing_m = 0.0)
+        : graph_(graph), voxel_m_(voxel_m), min_spacing_m_(min_spacing_m) {}
     const cloud::VoxelHashMap& For(map::VertexId m);
 
    private:
     const map::PoseGraph* graph_;
     double voxel_m_;
+    double min_spacing_m_;
     std::deque<std::pair<map::VertexId, std::unique_ptr<cloud::VoxelHashMap>>> grids_;
   };
 
