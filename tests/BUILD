@@ -108,6 +108,24 @@ cc_test(
     ],
 )
 
+# Loss and recovery on a lidar map: the live lidar or radar silent for 30 s while the car
+# stops at the lights.
+cc_test(
+    name = "lidar_recovery_test",
+    size = "large",
+    srcs = ["lidar_recovery_test.cc"],
+    deps = [
+        "//apps/runner:repeat_runner",
+        "//apps/runner:teach_runner",
+        "//sim/route",
+        "//sim/sequence",
+        "//tests/support:recovery_check",
+        "//tests/support:shared_data",
+        "//tests/support:silent_sequence",
+        "//third_party:doctest_main",
+    ],
+)
+
 # Radar odometry at a standstill: the simulated start of the real 2021-08-05
 # drive, standing about 11 s; the path length must match the truth within 0.5 m.
 cc_test(

@@ -104,6 +104,9 @@ LocalizationConfig LocalizationConfig::RadarToLidar() {
   // of its 20 scans were "localized" without this test. A search waits for a scan above
   // both: tracking, not the search, carries it through the weaker ones.
   c.search_min_matched_fraction = 0.45;
+  // A chain candidate too: lidar's and radar-to-radar's 0.7 lies above every true pose here
+  // (0.36-0.54), so after a silence radar-to-lidar could only find the vertex its prior named.
+  c.chain_min_matched_fraction = 0.45;
   return c;
 }
 

@@ -52,13 +52,20 @@ RecoveryOutcome CheckRecovery(const sensors::Sequence& teach, Sensor map_sensor,
   for (int64_t stamp : live.FrameTimes(live_sensor)) o.frames_after += stamp >= from_us;
   std::map<std::string, int> statuses;
   for (const auto& l : result.localizations) ++statuses[pipeline::LocalizationStatusName(l.status)];
+  const std::string first_after =
+      o.first_after_us < 0 ? std::string("never localized")
+                           : fmt::format("first {:.2f} s", 1e-6 * static_cast<double>(o.first_after_us - from_us));
   fmt::print(
-      "{}: {} of {} frames localized, {} of {} from the event on; first "
-      "{:.2f} s after; "
+      "{}: {} of {} frames localized, {} of {} from the event on; {} after; "
       "worst {:.3f} m / {:.3f} deg; {} beyond 1 m or 2 deg\n",
       what, result.num_localized, result.num_frames, o.localized_after, o.frames_after,
-      1e-6 * static_cast<double>(o.first_after_us - from_us), worst_m, worst_deg, o.wrong);
+      first_after, worst_m, worst_deg, o.wrong);
   for (const auto& [name, n] : statuses) fmt::print("  {}: {}\n", name, n);
+  // Why the last frames that failed did (what a failing test needs first).
+  std::map<std::string, int> reasons;
+  for (auto l = result.localizations.rbegin(); l != result.localizations.rend() && reasons.size() < 4; ++l)
+    if (!l->localized()) ++reasons[l->reason.substr(0, 100)];
+  for (const auto& [reason, n] : reasons) fmt::print("  not localized, e.g.: {}\n", reason);
   return o;
 }
 

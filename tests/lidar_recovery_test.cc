@@ -1,0 +1,103 @@
+// Loss and recovery end to end on a lidar map, on a simulated window of the real drives (teach
+// 2021-08-05, repeat 2021-09-02 along it): the live lidar (lidar-to-lidar) or the live radar
+// (radar-to-lidar) falls silent for 30 s mid-route, while the car brakes from 12 m/s to a stop
+// at the lights and drives on, so the speed held across the silence puts the prior far past
+// the robot (at the map's end). No estimate reported as localized may be more than 1 m or 2 deg
+// from the truth, and localization must resume within 5 s of the sensor coming back (the
+// radar-to-radar cases, through a silence at speed: repeat_recovery_test).
+#include <doctest/doctest.h>
+
+#include <memory>
+#include <vector>
+
+#include "apps/runner/repeat_runner.h"
+#include "apps/runner/teach_runner.h"
+#include "sim/route/route.h"
+#include "sim/sequence/simulated_sequence.h"
+#include "tests/support/recovery_check.h"
+#include "tests/support/shared_data.h"
+#include "tests/support/silent_sequence.h"
+
+namespace whiteout {
+namespace {
+
+using sensors::Sensor;
+using testing::SharedDataPath;
+
+// The teach drive's lidar map and the repeat drive (lidar and radar), built once.
+struct Fixture {
+  std::unique_ptr<sim::SimulatedSequence> teach, repeat;
+  map::PoseGraph map;
+};
+
+const Fixture& Taught() {
+  static const Fixture* fixture = [] {
+    auto* f = new Fixture;
+    // 182 m from 1150.5 m along the teach drive: between its two stops at the lights (1150 m and
+    // 1334 m), driven in 19 s. The repeat drives it in 43 s: 12 m/s, a 20 s stop at the lights
+    // 95 m in, then on (from ~205 s into the 2021-09-02 drive).
+    auto teach = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-08-05-13-34"),
+                                      SharedDataPath("boreas-calib"), 1150.5, 182.0);
+    REQUIRE_MESSAGE(teach.ok(), teach.error().message);
+    auto second = sim::LoadBoreasRoute(SharedDataPath("boreas-gt/boreas-2021-09-02-11-42"),
+                                       SharedDataPath("boreas-calib"), 0.0, 1e6);
+    REQUIRE_MESSAGE(second.ok(), second.error().message);
+    const std::vector<Eigen::Vector3d> teach_path = sim::LidarFramePath(*teach);
+    sim::SimulationOptions options;
+    options.world_centerline_enu = teach->centerline_enu;
+    options.with_radar = false;
+    auto t = sim::SimulatedSequence::Create(std::move(*teach), options);
+    REQUIRE_MESSAGE(t.ok(), t.error().message);
+    f->teach = std::move(*t);
+    auto taught = runner::RunTeach(*f->teach, runner::TeachRunConfig::Lidar());
+    REQUIRE_MESSAGE(taught.ok(), taught.error().message);
+    f->map = std::move(taught->graph);
+    options.with_radar = true;
+    options.seed = 2;  // other sensor noise on the repeat
+    auto r =
+        sim::SimulatedSequence::Create(testing::RouteAlongTeach(*second, teach_path, 0.0), options);
+    REQUIRE_MESSAGE(r.ok(), r.error().message);
+    f->repeat = std::move(*r);
+    return f;
+  }();
+  return *fixture;
+}
+
+// The live `sensor` silent from 2.5 s to 32.5 s into the repeat (from 25 m in, at 12 m/s, until
+// the car has stopped and driven off again); checked against the lidar map.
+void SilentFor30s(Sensor sensor, const char* what) {
+  const Fixture& f = Taught();
+  const auto times = f.repeat->FrameTimes(sensor);
+  REQUIRE(times.size() > 10);
+  const int64_t from_us = times.front() + 2'500'000, to_us = from_us + 30'000'000;
+  REQUIRE(times.back() > to_us + 8'000'000);
+  const testing::SilentSequence live(*f.repeat, sensor, from_us, to_us);
+  auto config = runner::RepeatRunConfig::For(sensor, "lidar");
+  REQUIRE(config.ok());
+  auto result = runner::RunRepeat(live, f.map, *config);
+  REQUIRE_MESSAGE(result.ok(), result.error().message);
+  const testing::RecoveryOutcome o =
+      testing::CheckRecovery(*f.teach, Sensor::kLidar, live, sensor, *result, to_us, what);
+  size_t before = 0;
+  for (const auto& e : result->estimates) before += e.t_test_us < from_us;
+  CHECK(before > 0);
+  CHECK(o.wrong == 0);
+  REQUIRE(o.first_after_us >= 0);
+  CHECK(o.first_after_us - to_us <= 5'000'000);
+  CHECK(o.localized_after >= 0.9 * o.frames_after);
+}
+
+TEST_CASE(
+    "lidar-to-lidar: the lidar silent for 30 s mid-route, then the "
+    "repeat finds the map") {
+  SilentFor30s(Sensor::kLidar, "lidar silent 30 s");
+}
+
+TEST_CASE(
+    "radar-to-lidar: the radar silent for 30 s mid-route, then the "
+    "repeat finds the map") {
+  SilentFor30s(Sensor::kRadar, "radar silent 30 s, lidar map");
+}
+
+}  // namespace
+}  // namespace whiteout
