@@ -28,6 +28,8 @@ using testing::SharedDataPath;
 struct Fixture {
   std::unique_ptr<sim::SimulatedSequence> teach, repeat;
   map::PoseGraph map;
+  // The repeat drive from 30 m to 85 m along the teach path (before its stop at the lights).
+  std::unique_ptr<sim::SimulatedSequence> started_off;
 };
 
 const Fixture& Taught() {
@@ -58,6 +60,17 @@ const Fixture& Taught() {
         sim::SimulatedSequence::Create(testing::RouteAlongTeach(*second, teach_path, 0.0), options);
     REQUIRE_MESSAGE(r.ok(), r.error().message);
     f->repeat = std::move(*r);
+    std::vector<Eigen::Vector3d> first_85m;
+    double along_m = 0.0;
+    for (size_t i = 0; i < teach_path.size() && along_m <= 85.0; ++i) {
+      if (i > 0) along_m += (teach_path[i] - teach_path[i - 1]).norm();
+      first_85m.push_back(teach_path[i]);
+    }
+    options.with_radar = false;
+    auto off = sim::SimulatedSequence::Create(testing::RouteAlongTeach(*second, first_85m, 30.0),
+                                              options);
+    REQUIRE_MESSAGE(off.ok(), off.error().message);
+    f->started_off = std::move(*off);
     return f;
   }();
   return *fixture;
@@ -91,6 +104,24 @@ TEST_CASE(
     "lidar-to-lidar: the lidar silent for 30 s mid-route, then the "
     "repeat finds the map") {
   SilentFor30s(Sensor::kLidar, "lidar silent 30 s");
+}
+
+TEST_CASE("lidar-to-lidar: the drive starts 30 m from where the prior says") {
+  const Fixture& f = Taught();
+  // The prior puts the start at the map's first vertex; the drive starts 30 m along.
+  const sim::SimulatedSequence& live = *f.started_off;
+  const int64_t start_us = live.FrameTimes(Sensor::kLidar).front();
+  auto config = runner::RepeatRunConfig::For(Sensor::kLidar, "lidar");
+  REQUIRE(config.ok());
+  auto result = runner::RunRepeat(live, f.map, *config);
+  REQUIRE_MESSAGE(result.ok(), result.error().message);
+  const testing::RecoveryOutcome o = testing::CheckRecovery(
+      *f.teach, Sensor::kLidar, live, Sensor::kLidar, *result, start_us, "lidar start 30 m off");
+  CHECK(o.frames_after >= 40);
+  CHECK(o.wrong == 0);
+  REQUIRE(o.first_after_us >= 0);
+  CHECK(o.first_after_us - start_us <= 5'000'000);
+  CHECK(o.localized_after >= 0.9 * o.frames_after);
 }
 
 TEST_CASE(
