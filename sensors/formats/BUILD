@@ -35,3 +35,27 @@ cc_library(
         "@opencv",
     ],
 )
+
+# Bare clouds from PLY, PCD, .xyz and float32 .bin files (what `whiteout register` reads),
+# and a binary PLY writer.
+cc_library(
+    name = "cloud_file",
+    srcs = ["cloud_file.cc"],
+    hdrs = ["cloud_file.h"],
+    deps = [
+        "//core/base:atomic_file",
+        "//core/base:result",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "cloud_file_test",
+    size = "small",
+    srcs = ["cloud_file_test.cc"],
+    deps = [
+        ":cloud_file",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
