@@ -164,3 +164,30 @@ cc_binary(
         ":synthetic_scene",
     ],
 )
+
+# Scan-to-scan registration for `whiteout register`: point-to-plane or plane-to-plane GICP,
+# robust loss, coarse to fine.
+cc_library(
+    name = "scan_registration",
+    srcs = ["scan_registration.cc"],
+    hdrs = ["scan_registration.h"],
+    deps = [
+        ":normal_equations",
+        ":robust_loss",
+        "//core/base:result",
+        "//core/cloud:point_cloud",
+        "//core/cloud:voxel_hash_map",
+        "//core/geometry",
+        "@tbb",
+    ],
+)
+
+cc_test(
+    name = "scan_registration_test",
+    srcs = ["scan_registration_test.cc"],
+    deps = [
+        ":scan_registration",
+        ":synthetic_scene",
+        "//third_party:doctest_main",
+    ],
+)

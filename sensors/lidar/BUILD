@@ -21,6 +21,19 @@ cc_library(
     ],
 )
 
+# Voxel downsampling and PCA normals of a bare cloud file (`whiteout register`).
+cc_library(
+    name = "cloud_features",
+    srcs = ["cloud_features.cc"],
+    hdrs = ["cloud_features.h"],
+    deps = [
+        ":lidar",
+        "//core/base:result",
+        "//core/cloud:point_cloud",
+        "@eigen",
+    ],
+)
+
 cc_test(
     name = "lidar_preprocess_test",
     srcs = ["lidar_preprocess_test.cc"],

@@ -1,0 +1,162 @@
+#include "core/estimation/scan_registration.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/task_arena.h>
+
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "core/cloud/voxel_hash_map.h"
+#include "core/estimation/normal_equations.h"
+
+namespace whiteout::estimation {
+namespace {
+
+using geometry::SE3;
+using geometry::Vector6d;
+
+constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
+
+struct Accumulator {
+  NormalEquations<6> ne;
+  size_t matched = 0;
+  double sq_dist = 0.0;
+  Accumulator& operator+=(const Accumulator& o) {
+    ne += o.ne;
+    matched += o.matched;
+    sq_dist += o.sq_dist;
+    return *this;
+  }
+};
+
+// The target in a hash of voxels as wide as the pairing distance, so the 27 voxels around
+// a query hold every target point within that distance. A voxel of side d holds at most
+// (d / spacing + 1)^3 points of a cloud downsampled at `spacing`.
+cloud::VoxelHashMap BuildTargetMap(const cloud::PointCloud& target, double dist, double spacing) {
+  const double per_axis = std::ceil(dist / std::max(spacing, 1e-3)) + 1.0;
+  const int cap = static_cast<int>(std::clamp(per_axis * per_axis * per_axis, 8.0, 256.0));
+  cloud::VoxelHashMap map({dist, cap, 0.0});
+  map.Reserve(target.size() / 2 + 16);
+  for (const auto& p : target.points) {
+    if (p.normal.squaredNorm() < 0.5f) continue;
+    cloud::MapPoint m;
+    m.position = p.position;
+    m.normal = p.normal;
+    m.score = p.score;
+    map.Add(m);
+  }
+  return map;
+}
+
+}  // namespace
+
+Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& config,
+                                             const cloud::PointCloud& source,
+                                             const cloud::PointCloud& target,
+                                             const SE3& T_ts_init) {
+  if (source.empty()) return Error{"registration: the source has no points"};
+  if (target.empty()) return Error{"registration: the target has no points"};
+  if (config.max_pairing_dist_m.empty())
+    return Error{"registration: no pairing distance (max_pairing_dist_m is empty)"};
+  for (double d : config.max_pairing_dist_m)
+    if (!(d > 0.0)) return Error{"registration: pairing distances must be > 0"};
+  if (config.max_iterations_per_level < 1)
+    return Error{"registration: max_iterations_per_level must be >= 1"};
+  const bool gicp = config.cost == RegistrationCost::kPlaneToPlane;
+  const double eps = config.plane_epsilon;
+
+  // Source points with their normals, skipping featureless ones, in double.
+  std::vector<Eigen::Vector3d> src, src_n;
+  src.reserve(source.size());
+  src_n.reserve(source.size());
+  for (const auto& p : source.points) {
+    if (p.normal.squaredNorm() < 0.5f) continue;
+    src.push_back(p.position.cast<double>());
+    src_n.push_back(p.normal.cast<double>().normalized());
+  }
+  if (src.size() < config.min_matched_points)
+    return Error{"registration: the source has only " + std::to_string(src.size()) +
+                 " points with normals"};
+
+  ScanRegistrationResult result;
+  result.num_source = src.size();
+  SE3 T = T_ts_init;
+  tbb::task_arena arena(std::max(1, config.num_threads));
+  for (size_t level = 0; level < config.max_pairing_dist_m.size(); ++level) {
+    const double dist = config.max_pairing_dist_m[level];
+    const cloud::VoxelHashMap map = BuildTargetMap(target, dist, config.target_spacing_m);
+    if (map.empty()) return Error{"registration: the target has no points with normals"};
+    const float max_pair = static_cast<float>(dist);
+    result.converged = false;
+    for (int iter = 0; iter < config.max_iterations_per_level; ++iter) {
+      const Eigen::Matrix3d R = T.Rotation().Matrix();
+      const Eigen::Vector3d t = T.Translation();
+      Accumulator acc;
+      arena.execute([&] {
+        // Fixed chunks in a fixed tree: the same answer whatever the thread count.
+        acc = tbb::parallel_deterministic_reduce(
+            tbb::blocked_range<size_t>(0, src.size(), 1024), Accumulator{},
+            [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
+              for (size_t j = range.begin(); j != range.end(); ++j) {
+                const Eigen::Vector3d p = R * src[j] + t;
+                const auto nn = map.Nearest(p.cast<float>(), max_pair);
+                if (nn.point == nullptr) continue;
+                const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
+                const Eigen::Vector3d n = nn.point->normal.cast<double>();
+                // e = q - Exp(d) T s  =>  de/dd = [-I, (Tp)^].
+                Eigen::Matrix<double, 3, 6> J;
+                J.leftCols<3>() = -Eigen::Matrix3d::Identity();
+                J.rightCols<3>() = geometry::Hat(p);
+                if (!gicp) {
+                  const double r = n.dot(e);
+                  const double w = config.loss.Weight(r);
+                  if (w <= 0.0) continue;
+                  const Vector6d g = J.transpose() * n;
+                  a.ne.H.noalias() += (w * g) * g.transpose();
+                  a.ne.b.noalias() += (w * r) * g;
+                  a.ne.cost += 0.5 * w * r * r;
+                  ++a.ne.num_residuals;
+                } else {
+                  const Eigen::Vector3d m = R * src_n[j];
+                  const Eigen::Matrix3d M = 2.0 * Eigen::Matrix3d::Identity() -
+                                            (1.0 - eps) * (n * n.transpose() + m * m.transpose());
+                  const Eigen::Matrix3d W = (2.0 * eps) * M.inverse();
+                  const double r = std::sqrt(std::max(0.0, e.dot(W * e)));
+                  const double w = config.loss.Weight(r);
+                  if (w <= 0.0) continue;
+                  a.ne.Add(J, e, W, w);
+                }
+                ++a.matched;
+                a.sq_dist += e.squaredNorm();
+              }
+              return a;
+            },
+            [](Accumulator a, const Accumulator& b) { return a += b; });
+      });
+      result.num_matched = acc.matched;
+      if (acc.matched < config.min_matched_points)
+        return Error{"registration: only " + std::to_string(acc.matched) + " of " +
+                     std::to_string(src.size()) + " source points lie within " +
+                     std::to_string(dist) + " m of the target (need " +
+                     std::to_string(config.min_matched_points) +
+                     "); is the initial transform close enough?"};
+      result.rmse_m = std::sqrt(acc.sq_dist / static_cast<double>(acc.matched));
+      const auto dx = acc.ne.Solve();
+      if (!dx) return Error{"registration: the Gauss-Newton system is singular (degenerate geometry)"};
+      T = SE3::Exp(*dx) * T;
+      ++result.iterations;
+      if (dx->head<3>().norm() < config.converged_trans_m &&
+          dx->tail<3>().norm() * kRadToDeg < config.converged_rot_deg) {
+        result.converged = true;
+        break;
+      }
+    }
+  }
+  result.T_ts = T;
+  return result;
+}
+
+}  // namespace whiteout::estimation
