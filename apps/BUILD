@@ -95,6 +95,48 @@ cc_test(
     ],
 )
 
+# `whiteout register` end to end (reader, downsampling and normals, registration); the
+# register benchmark times the same function. No Open3D.
+cc_library(
+    name = "register_clouds",
+    srcs = ["register_clouds.cc"],
+    hdrs = ["register_clouds.h"],
+    deps = [
+        "//core/base:result",
+        "//core/estimation:scan_registration",
+        "//core/geometry",
+        "//sensors/formats:cloud_file",
+        "//sensors/lidar:cloud_features",
+        "@tbb",
+    ],
+)
+
+cc_library(
+    name = "register_command",
+    srcs = ["register_command.cc"],
+    deps = [
+        ":cli_args",
+        ":register_clouds",
+        "//core/base:result",
+        "//core/geometry",
+        "@fmt",
+    ],
+    alwayslink = True,
+)
+
+cc_test(
+    name = "register_clouds_test",
+    srcs = ["register_clouds_test.cc"],
+    deps = [
+        ":register_clouds",
+        ":register_command",
+        "//core/estimation:synthetic_scene",
+        "//sensors/formats:cloud_file",
+        "//tests/support:test_dir",
+        "//third_party:doctest_main",
+    ],
+)
+
 cc_binary(
     name = "whiteout",
     srcs = [
@@ -104,7 +146,6 @@ cc_binary(
         "eval_command.cc",
         "main.cc",
         "odometry_command.cc",
-        "register_command.cc",
         "repeat_command.cc",
         "report_command.cc",
         "teach_command.cc",
@@ -140,6 +181,7 @@ cc_binary(
         "//sim/weather",
         ":sim_command",
         ":export_command",
+        ":register_command",
         "@fmt",
         "@open3d",
     ],

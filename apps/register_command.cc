@@ -1,44 +1,24 @@
-// whiteout register --source A.ply --target B.ply [--init T.txt] [--max-dist M]
-//   [--max-iterations N]
-// Point-to-plane ICP of the source cloud against the target; prints T_target_source (4x4).
-// Open3D reads the clouds (any format it knows: PLY, PCD, XYZ...) and estimates target
-// normals when the file has none.
+// whiteout register --source A --target B [--init T.txt] [--method point-to-plane|gicp]
+//   [--voxel M] [--max-dist M] [--max-iterations N] [--threads N]
+// Registers the source cloud to the target and prints T_target_source (4x4). Clouds are
+// PLY, PCD, .xyz or float32 .bin (sensors/formats/cloud_file.h), read by the project's own
+// reader; both are voxel-downsampled with PCA normals, then registered coarse to fine with
+// a Cauchy loss (apps/register_clouds.h). Nothing here loads Open3D.
 #include <fmt/core.h>
-#include <open3d/geometry/KDTreeSearchParam.h>
-#include <open3d/geometry/PointCloud.h>
-#include <open3d/io/PointCloudIO.h>
-#include <open3d/utility/Logging.h>
 
 #include <Eigen/Core>
-#include <cmath>
-#include <filesystem>
+#include <Eigen/LU>
 #include <fstream>
 #include <string>
 #include <vector>
 
 #include "apps/cli_args.h"
+#include "apps/register_clouds.h"
 #include "core/base/result.h"
-#include "core/cloud/voxel_hash_map.h"
-#include "core/estimation/icp.h"
 #include "core/geometry/se3.h"
 
 namespace whiteout::apps {
 namespace {
-
-Result<open3d::geometry::PointCloud> ReadCloud(const std::string& path, const char* role) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    return Error{std::string(role) + " '" + path + "': no such file"};
-  open3d::geometry::PointCloud pcd;
-  if (!open3d::io::ReadPointCloud(path, pcd))
-    return Error{std::string(role) + " '" + path + "': not a point cloud Open3D can read"};
-  if (pcd.points_.empty())
-    return Error{std::string(role) + " '" + path + "': the cloud has no points"};
-  for (const auto& p : pcd.points_)
-    if (!p.allFinite())
-      return Error{std::string(role) + " '" + path + "': holds a non-finite point"};
-  return pcd;
-}
 
 // 16 numbers, row-major, whitespace separated; the rotation block must be orthonormal.
 Result<geometry::SE3> ReadInit(const std::string& path) {
@@ -74,11 +54,14 @@ Result<geometry::SE3> ReadInit(const std::string& path) {
 
 int RunRegisterCommand(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
-      {"source", true, true, "cloud to align (PLY or any Open3D format)"},
-      {"target", true, true, "reference cloud; normals estimated if missing"},
-      {"init", true, false, "initial T_target_source: 16 numbers, row-major 4x4"},
-      {"max-dist", true, false, "association distance in metres (default 1.0)"},
-      {"max-iterations", true, false, "Gauss-Newton iterations at most (default 50)"},
+      {"source", true, true, "cloud to align: .ply, .pcd, .xyz or float32 .bin (KITTI/Boreas)"},
+      {"target", true, true, "reference cloud, same formats"},
+      {"init", true, false, "initial T_target_source: 16 numbers, row-major 4x4 (default identity)"},
+      {"method", true, false, "point-to-plane (default) or gicp (plane-to-plane)"},
+      {"voxel", true, false, "downsampling voxel of both clouds in metres (default 0.3)"},
+      {"max-dist", true, false, "pairing distance of the first, coarsest level in metres (default 1.0)"},
+      {"max-iterations", true, false, "Gauss-Newton iterations per level at most (default 30)"},
+      {"threads", true, false, "worker threads (default 1)"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -89,69 +72,75 @@ int RunRegisterCommand(int argc, char** argv) {
     fmt::print("{}", CliArgs::Usage("register", specs));
     return 0;
   }
+  RegisterOptions o;
+  o.source = *args->Get("source");
+  o.target = *args->Get("target");
   const auto max_dist = args->GetDouble("max-dist", 1.0);
-  const auto max_iter = args->GetInt("max-iterations", 50);
-  if (!max_dist.ok() || !(*max_dist > 0.0)) {
-    fmt::print(stderr, "register: --max-dist must be a positive number\n");
+  const auto voxel = args->GetDouble("voxel", 0.3);
+  const auto max_iter = args->GetInt("max-iterations", 30);
+  const auto threads = args->GetInt("threads", 1);
+  const std::string method = args->GetOr("method", "point-to-plane");
+  if (!max_dist.ok() || !(*max_dist > 0.0) || *max_dist > 100.0) {
+    fmt::print(stderr, "register: --max-dist must be a number in (0, 100] metres\n");
+    return 2;
+  }
+  // 1 cm .. 10 m: finer than the PCA of real lidar noise is pointless, coarser leaves
+  // too few points; the voxel sets the last level's pairing distance, so <= --max-dist.
+  if (!voxel.ok() || !(*voxel >= 0.01 && *voxel <= 10.0)) {
+    fmt::print(stderr, "register: --voxel must be a number in [0.01, 10] metres\n");
+    return 2;
+  }
+  if (*voxel > *max_dist) {
+    fmt::print(stderr, "register: --voxel ({}) must not exceed --max-dist ({})\n", *voxel, *max_dist);
     return 2;
   }
   if (!max_iter.ok() || *max_iter < 1 || *max_iter > 10000) {
     fmt::print(stderr, "register: --max-iterations must be an integer in [1, 10000]\n");
     return 2;
   }
-  geometry::SE3 init;
+  if (!threads.ok() || *threads < 1 || *threads > 256) {
+    fmt::print(stderr, "register: --threads must be an integer in [1, 256]\n");
+    return 2;
+  }
+  if (method == "point-to-plane") {
+    o.cost = estimation::RegistrationCost::kPointToPlane;
+  } else if (method == "gicp") {
+    o.cost = estimation::RegistrationCost::kPlaneToPlane;
+  } else {
+    fmt::print(stderr, "register: --method must be point-to-plane or gicp, not '{}'\n", method);
+    return 2;
+  }
+  o.max_dist_m = *max_dist;
+  o.voxel_m = *voxel;
+  o.max_iterations = static_cast<int>(*max_iter);
+  o.num_threads = static_cast<int>(*threads);
   if (const auto path = args->Get("init")) {
     auto T = ReadInit(*path);
     if (!T.ok()) {
       fmt::print(stderr, "register: {}\n", T.error().message);
       return 2;
     }
-    init = *T;
+    o.T_ts_init = *T;
   }
 
-  open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-  auto source = ReadCloud(*args->Get("source"), "--source");
-  if (!source.ok()) {
-    fmt::print(stderr, "register: {}\n", source.error().message);
+  auto out = RegisterCloudFiles(o);
+  if (!out.ok()) {
+    fmt::print(stderr, "register: {}\n", out.error().message);
     return 1;
   }
-  auto target = ReadCloud(*args->Get("target"), "--target");
-  if (!target.ok()) {
-    fmt::print(stderr, "register: {}\n", target.error().message);
-    return 1;
-  }
-  if (!target->HasNormals()) {
-    target->EstimateNormals(open3d::geometry::KDTreeSearchParamHybrid(*max_dist, 30));
-  }
-
-  cloud::VoxelHashMap map({*max_dist, 64, *max_dist / 10.0});
-  map.Reserve(target->points_.size() / 8 + 16);
-  for (size_t i = 0; i < target->points_.size(); ++i) {
-    cloud::MapPoint p;
-    p.position = target->points_[i].cast<float>();
-    const Eigen::Vector3d n = target->normals_[i];
-    p.normal = (n.norm() > 0 ? n.normalized() : n).cast<float>();
-    map.Add(p);
-  }
-
-  estimation::IcpConfig cfg;
-  cfg.max_iterations = static_cast<int>(*max_iter);
-  cfg.gates = {*max_dist, *max_dist};
-  cfg.convergence = {1e-5, 1e-4, 3};
-  auto result = estimation::RunIcp(cfg, source->points_, map, init);
-  if (!result.ok()) {
-    fmt::print(stderr, "register: {}\n", result.error().message);
-    return 1;
-  }
-  const Eigen::Matrix4d T = result->T_ts.Matrix();
-  for (int r = 0; r < 4; ++r)
-    fmt::print("{:.9f} {:.9f} {:.9f} {:.9f}\n", T(r, 0), T(r, 1), T(r, 2), T(r, 3));
+  const auto& r = out->registration;
+  const Eigen::Matrix4d T = r.T_ts.Matrix();
+  for (int row = 0; row < 4; ++row)
+    fmt::print("{:.9f} {:.9f} {:.9f} {:.9f}\n", T(row, 0), T(row, 1), T(row, 2), T(row, 3));
   fmt::print(stderr,
-             "register: {} iterations{}, {} of {} source points matched ({:.1f}%), "
-             "rmse {:.4f} m\n",
-             result->iterations, result->converged ? " (converged)" : " (not converged)",
-             result->num_matched, result->num_points, 100.0 * result->matched_fraction,
-             result->rmse_m);
+             "register: {} + {} points, {} + {} features at {} m; {} iterations{}, {} of {} source "
+             "features matched ({:.1f}%), rmse {:.4f} m; read {:.1f} ms, features {:.1f} ms, "
+             "registration {:.1f} ms\n",
+             out->source_points, out->target_points, out->source_features, out->target_features,
+             o.voxel_m, r.iterations, r.converged ? " (converged)" : " (not converged)",
+             r.num_matched, r.num_source,
+             100.0 * static_cast<double>(r.num_matched) / static_cast<double>(r.num_source), r.rmse_m,
+             out->read_ms, out->features_ms, out->register_ms);
   return 0;
 }
 

@@ -121,6 +121,7 @@ cc_library(
     srcs = ["internal/synthetic_scene.cc"],
     hdrs = ["internal/synthetic_scene.h"],
     visibility = [
+        "//apps:__pkg__",
         "//apps/bench:__pkg__",
         "//core/estimation:__pkg__",
         "//core/pipeline:__pkg__",
