@@ -30,6 +30,7 @@ local_repository(
     "fmt",
     "open3d",
     "opencv",
+    "pcl",
     "tbb",
     "yaml_cpp",
 ]]

@@ -29,3 +29,21 @@ cc_binary(
         "@fmt",
     ],
 )
+
+# `whiteout register` against Open3D point-to-plane ICP and PCL GICP, end to end from PLY
+# files, on real RADIATE sweep pairs and simulated pairs with known truth. PCL only here.
+cc_binary(
+    name = "register_bench",
+    testonly = True,
+    srcs = ["register_bench.cc"],
+    tags = ["whiteout_bench"],
+    deps = [
+        "//apps:register_clouds",
+        "//core/base:data_root",
+        "//core/estimation:synthetic_scene",
+        "//sensors/formats:cloud_file",
+        "//sensors/radiate:radiate_folder",
+        "@open3d",
+        "@pcl",
+    ],
+)
