@@ -47,6 +47,7 @@ Result<RegisterOutput> RegisterCloudFiles(const RegisterOptions& o) {
   const geometry::SE3 shift(geometry::SO3(), c);
   lidar::CloudFeatureConfig fc;
   fc.voxel_size_m = o.voxel_m;
+  fc.neighbour_radius_voxels = o.neighbour_radius_voxels;
   Result<cloud::PointCloud> fs = Error{""}, ft = Error{""};
   arena.execute([&] {
     fs = lidar::CloudFeatures(source->points, c, fc);
@@ -61,7 +62,8 @@ Result<RegisterOutput> RegisterCloudFiles(const RegisterOptions& o) {
   t0 = Clock::now();
   estimation::ScanRegistrationConfig rc;
   rc.cost = o.cost;
-  rc.max_pairing_dist_m = PairingSchedule(o.max_dist_m, o.voxel_m);
+  rc.max_pairing_dist_m = o.schedule_m.empty() ? PairingSchedule(o.max_dist_m, o.voxel_m) : o.schedule_m;
+  rc.loss = o.loss;
   rc.max_iterations_per_level = o.max_iterations;
   rc.target_spacing_m = o.voxel_m;
   rc.num_threads = o.num_threads;

@@ -15,11 +15,15 @@ namespace whiteout::apps {
 struct RegisterOptions {
   std::filesystem::path source, target;
   geometry::SE3 T_ts_init;
-  estimation::RegistrationCost cost = estimation::RegistrationCost::kPointToPlane;
+  estimation::RegistrationCost cost = estimation::RegistrationCost::kPlaneToPlane;
   double voxel_m = 0.3;     // downsampling voxel of both clouds
   double max_dist_m = 1.0;  // pairing distance of the first (coarsest) level
   int max_iterations = 30;  // per level
   int num_threads = 1;
+  // Tuning knobs the command does not expose (benchmarks and tests set them).
+  double neighbour_radius_voxels = 3.0;              // PCA radius in voxels
+  estimation::RobustLoss loss = estimation::RobustLoss::Cauchy(0.1);
+  std::vector<double> schedule_m;                    // empty: PairingSchedule()
 };
 
 // The levels' pairing distances for a first distance and a voxel.

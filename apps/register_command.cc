@@ -1,9 +1,11 @@
-// whiteout register --source A --target B [--init T.txt] [--method point-to-plane|gicp]
+// whiteout register --source A --target B [--init T.txt] [--method gicp|point-to-plane]
 //   [--voxel M] [--max-dist M] [--max-iterations N] [--threads N]
 // Registers the source cloud to the target and prints T_target_source (4x4). Clouds are
 // PLY, PCD, .xyz or float32 .bin (sensors/formats/cloud_file.h), read by the project's own
 // reader; both are voxel-downsampled with PCA normals, then registered coarse to fine with
-// a Cauchy loss (apps/register_clouds.h). Nothing here loads Open3D.
+// a Cauchy loss (apps/register_clouds.h), plane-to-plane GICP by default (more accurate
+// than point-to-plane on real and simulated pairs: BENCHMARKS.md). Nothing here uses
+// Open3D.
 #include <fmt/core.h>
 
 #include <Eigen/Core>
@@ -57,7 +59,7 @@ int RunRegisterCommand(int argc, char** argv) {
       {"source", true, true, "cloud to align: .ply, .pcd, .xyz or float32 .bin (KITTI/Boreas)"},
       {"target", true, true, "reference cloud, same formats"},
       {"init", true, false, "initial T_target_source: 16 numbers, row-major 4x4 (default identity)"},
-      {"method", true, false, "point-to-plane (default) or gicp (plane-to-plane)"},
+      {"method", true, false, "gicp (plane-to-plane, default) or point-to-plane"},
       {"voxel", true, false, "downsampling voxel of both clouds in metres (default 0.3)"},
       {"max-dist", true, false, "pairing distance of the first, coarsest level in metres (default 1.0)"},
       {"max-iterations", true, false, "Gauss-Newton iterations per level at most (default 30)"},
@@ -79,7 +81,7 @@ int RunRegisterCommand(int argc, char** argv) {
   const auto voxel = args->GetDouble("voxel", 0.3);
   const auto max_iter = args->GetInt("max-iterations", 30);
   const auto threads = args->GetInt("threads", 1);
-  const std::string method = args->GetOr("method", "point-to-plane");
+  const std::string method = args->GetOr("method", "gicp");
   if (!max_dist.ok() || !(*max_dist > 0.0) || *max_dist > 100.0) {
     fmt::print(stderr, "register: --max-dist must be a number in (0, 100] metres\n");
     return 2;

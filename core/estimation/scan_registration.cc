@@ -33,11 +33,13 @@ struct Accumulator {
 };
 
 // The target in a hash of voxels as wide as the pairing distance, so the 27 voxels around
-// a query hold every target point within that distance. A voxel of side d holds at most
-// (d / spacing + 1)^3 points of a cloud downsampled at `spacing`.
+// a query hold every target point within that distance. A voxel of side d crossed by one
+// surface holds about (d / spacing + 1)^2 points of a cloud downsampled at `spacing`;
+// twice that leaves room for corners and two-sided thin objects without allocating (and
+// zeroing) room for a voxel filled in 3-D, which only vegetation comes near.
 cloud::VoxelHashMap BuildTargetMap(const cloud::PointCloud& target, double dist, double spacing) {
   const double per_axis = std::ceil(dist / std::max(spacing, 1e-3)) + 1.0;
-  const int cap = static_cast<int>(std::clamp(per_axis * per_axis * per_axis, 8.0, 256.0));
+  const int cap = static_cast<int>(std::clamp(2.0 * per_axis * per_axis, 8.0, 256.0));
   cloud::VoxelHashMap map({dist, cap, 0.0});
   map.Reserve(target.size() / 2 + 16);
   for (const auto& p : target.points) {
@@ -124,10 +126,23 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
                   const Eigen::Matrix3d M = 2.0 * Eigen::Matrix3d::Identity() -
                                             (1.0 - eps) * (n * n.transpose() + m * m.transpose());
                   const Eigen::Matrix3d W = (2.0 * eps) * M.inverse();
-                  const double r = std::sqrt(std::max(0.0, e.dot(W * e)));
-                  const double w = config.loss.Weight(r);
+                  const Eigen::Vector3d We = W * e;
+                  const double r2 = std::max(0.0, e.dot(We));
+                  const double w = config.loss.Weight(std::sqrt(r2));
                   if (w <= 0.0) continue;
-                  a.ne.Add(J, e, W, w);
+                  // J^T W J and J^T W e for J = [-I, P], P = (Tp)^ (P^T = -P), written
+                  // out: the generic 6x3 products cost more than the pairing.
+                  const Eigen::Matrix3d P = J.rightCols<3>();
+                  const Eigen::Matrix3d WP = W * P;
+                  auto& H = a.ne.H;
+                  H.topLeftCorner<3, 3>().noalias() += w * W;
+                  H.topRightCorner<3, 3>().noalias() -= w * WP;
+                  H.bottomRightCorner<3, 3>().noalias() -= w * (P * WP);
+                  H.bottomLeftCorner<3, 3>() = H.topRightCorner<3, 3>().transpose();
+                  a.ne.b.head<3>().noalias() -= w * We;
+                  a.ne.b.tail<3>().noalias() -= w * (P * We);
+                  a.ne.cost += 0.5 * w * r2;
+                  ++a.ne.num_residuals;
                 }
                 ++a.matched;
                 a.sq_dist += e.squaredNorm();

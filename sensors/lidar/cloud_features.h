@@ -16,7 +16,7 @@ namespace whiteout::lidar {
 struct CloudFeatureConfig {
   double voxel_size_m = 0.3;
   // PCA radius, as a multiple of the voxel (the preprocessing allows up to 4).
-  double neighbour_radius_voxels = 2.0;
+  double neighbour_radius_voxels = 3.0;
 };
 
 Result<cloud::PointCloud> CloudFeatures(std::span<const Eigen::Vector3d> points,
