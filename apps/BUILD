@@ -124,6 +124,13 @@ cc_library(
     alwayslink = True,
 )
 
+# The same command as a small binary of its own: no Open3D to load at start-up.
+cc_binary(
+    name = "whiteout_register",
+    srcs = ["register_main.cc"],
+    deps = [":register_command"],
+)
+
 cc_test(
     name = "register_clouds_test",
     srcs = ["register_clouds_test.cc"],
