@@ -35,6 +35,16 @@ cc_library(
 )
 
 cc_test(
+    name = "cloud_features_test",
+    size = "small",
+    srcs = ["cloud_features_test.cc"],
+    deps = [
+        ":cloud_features",
+        "//third_party:doctest_main",
+    ],
+)
+
+cc_test(
     name = "lidar_preprocess_test",
     srcs = ["lidar_preprocess_test.cc"],
     deps = [
