@@ -20,7 +20,7 @@ std::span<const Command> AllCommands() {
   static const Command kCommands[] = {
       {"sim", "write a simulated Boreas sequence along a real or synthetic route", RunSimCommand},
       {"odometry", "CT-ICP lidar or radar odometry over a Boreas sequence", RunOdometryCommand},
-      {"register", "point-to-plane registration of two PLY clouds", RunRegisterCommand},
+      {"register", "GICP or point-to-plane registration of two clouds (PLY, PCD, XYZ, BIN)", RunRegisterCommand},
       {"ablate", "odometry drift on a simulated real-route window: weather, blockage, "
                  "Doppler and motion-compensation ablations", RunAblateCommand},
       {"teach", "build a topometric map (lidar or radar) from a sequence", RunTeachCommand},

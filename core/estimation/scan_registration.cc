@@ -163,8 +163,9 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
       if (!dx) return Error{"registration: the Gauss-Newton system is singular (degenerate geometry)"};
       T = SE3::Exp(*dx) * T;
       ++result.iterations;
-      if (dx->head<3>().norm() < config.converged_trans_m &&
-          dx->tail<3>().norm() * kRadToDeg < config.converged_rot_deg) {
+      const double f = level + 1 < config.max_pairing_dist_m.size() ? config.coarse_convergence_factor : 1.0;
+      if (dx->head<3>().norm() < f * config.converged_trans_m &&
+          dx->tail<3>().norm() * kRadToDeg < f * config.converged_rot_deg) {
         result.converged = true;
         break;
       }
