@@ -21,6 +21,29 @@ cc_library(
     ],
 )
 
+# Voxel downsampling and PCA normals of a bare cloud file (`whiteout register`).
+cc_library(
+    name = "cloud_features",
+    srcs = ["cloud_features.cc"],
+    hdrs = ["cloud_features.h"],
+    deps = [
+        ":lidar",
+        "//core/base:result",
+        "//core/cloud:point_cloud",
+        "@eigen",
+    ],
+)
+
+cc_test(
+    name = "cloud_features_test",
+    size = "small",
+    srcs = ["cloud_features_test.cc"],
+    deps = [
+        ":cloud_features",
+        "//third_party:doctest_main",
+    ],
+)
+
 cc_test(
     name = "lidar_preprocess_test",
     srcs = ["lidar_preprocess_test.cc"],
