@@ -36,7 +36,12 @@ cc_binary(
     name = "register_bench",
     testonly = True,
     srcs = ["register_bench.cc"],
-    tags = ["whiteout_bench"],
+    # Not part of `bazel test //...`: PCL (third_party/bench-packages.txt) is installed by
+    # `./whiteout bench` alone.
+    tags = [
+        "manual",
+        "whiteout_bench",
+    ],
     deps = [
         "//apps:register_clouds",
         "//core/base:data_root",
