@@ -17,6 +17,26 @@ cc_library(
     deps = ["//core/base:result"],
 )
 
+cc_library(
+    name = "thread_limit",
+    srcs = ["thread_limit.cc"],
+    hdrs = ["thread_limit.h"],
+    deps = [
+        "//core/base:result",
+        "@tbb",
+    ],
+)
+
+cc_test(
+    name = "thread_limit_test",
+    srcs = ["thread_limit_test.cc"],
+    deps = [
+        ":thread_limit",
+        "//third_party:doctest_main",
+        "@tbb",
+    ],
+)
+
 cc_test(
     name = "cli_args_test",
     srcs = ["cli_args_test.cc"],
@@ -161,6 +181,7 @@ cc_binary(
         ":cli_args",
         ":command",
         ":progress_printer",
+        ":thread_limit",
         "//apps/runner:odometry_runner",
         "//apps/runner:radar_lidar_calibration",
         "//sensors/boreas:calib_file",

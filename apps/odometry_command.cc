@@ -6,6 +6,7 @@
 #include <filesystem>
 
 #include "apps/cli_args.h"
+#include "apps/thread_limit.h"
 #include "apps/runner/odometry_runner.h"
 #include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
@@ -20,6 +21,7 @@ int RunOdometryCommand(int argc, char** argv) {
       {"sensor", true, true, "lidar | radar"},
       {"out", true, true, "prediction file to write (devkit odometry format, <sequence>.txt)"},
       {"config", true, false, "YAML file overriding the paper's defaults"},
+      {"threads", true, false, kThreadsHelp},
       {"first", true, false, "first frame index (default 0)"},
       {"count", true, false, "number of frames (default: all)"},
   };
@@ -31,6 +33,11 @@ int RunOdometryCommand(int argc, char** argv) {
   if (args->help_requested()) {
     fmt::print("{}", CliArgs::Usage("odometry", specs));
     return 0;
+  }
+  auto thread_limit = LimitThreads(args->Get("threads"));
+  if (!thread_limit.ok()) {
+    fmt::print(stderr, "odometry: {}\n", thread_limit.error().message);
+    return 2;
   }
   const std::string sensor_name = *args->Get("sensor");
   if (sensor_name != "lidar" && sensor_name != "radar") {

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "apps/cli_args.h"
+#include "apps/thread_limit.h"
 #include "apps/runner/repeat_runner.h"
 #include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
@@ -26,6 +27,7 @@ int RunRepeatCommand(int argc, char** argv) {
       {"sensor", true, true, "lidar | radar: the live sensor"},
       {"out", true, true, "localization file to write (Boreas format, <sequence>.txt)"},
       {"config", true, false, "YAML file overriding the defaults (odometry sections, localization)"},
+      {"threads", true, false, kThreadsHelp},
       {"experience", true, false, "teach | latest: match the teach run's submaps (default, as the paper) or the most recent run's at each place"},
       {"add-run", false, false, "save this drive into the map as a new run (the map is replaced whole, or left as it was)"},
   };
@@ -37,6 +39,11 @@ int RunRepeatCommand(int argc, char** argv) {
   if (args->help_requested()) {
     fmt::print("{}", CliArgs::Usage("repeat", specs));
     return 0;
+  }
+  auto thread_limit = LimitThreads(args->Get("threads"));
+  if (!thread_limit.ok()) {
+    fmt::print(stderr, "repeat: {}\n", thread_limit.error().message);
+    return 2;
   }
   const std::string sensor_name = *args->Get("sensor");
   if (sensor_name != "lidar" && sensor_name != "radar") {

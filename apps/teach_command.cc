@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "apps/cli_args.h"
+#include "apps/thread_limit.h"
 #include "apps/runner/teach_runner.h"
 #include "apps/progress_printer.h"
 #include "core/base/atomic_file.h"
@@ -22,6 +23,7 @@ int RunTeachCommand(int argc, char** argv) {
       {"sensor", true, true, "lidar | radar: what the map is built from"},
       {"out", true, true, "map directory to write"},
       {"config", true, false, "YAML file overriding the odometry's defaults"},
+      {"threads", true, false, kThreadsHelp},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -31,6 +33,11 @@ int RunTeachCommand(int argc, char** argv) {
   if (args->help_requested()) {
     fmt::print("{}", CliArgs::Usage("teach", specs));
     return 0;
+  }
+  auto thread_limit = LimitThreads(args->Get("threads"));
+  if (!thread_limit.ok()) {
+    fmt::print(stderr, "teach: {}\n", thread_limit.error().message);
+    return 2;
   }
   const std::string sensor_name = *args->Get("sensor");
   if (sensor_name != "lidar" && sensor_name != "radar") {
