@@ -48,6 +48,7 @@ cc_library(
         "//sensors/sequence:write_sequence",
         "//sim/route",
         "//sim/sequence",
+        "//sim/sequence:read_ahead_sequence",
         "//sim/weather",
         "@fmt",
     ],

@@ -5,7 +5,7 @@
 //              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 //              [--lidar alpha-prime|hdl32] [--radar cir304|cts350x]
 //              [--gt-error] [--calib-error] [--time-offset-ms MS] [--far-scene] [--mixed-pixels]
-//              [--traffic] [--beam-divergence] [--lidar-dropouts] [--realism]
+//              [--traffic] [--beam-divergence] [--lidar-dropouts] [--realism] [--threads N]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
 
@@ -17,6 +17,7 @@
 #include "apps/progress_printer.h"
 #include "sensors/sequence/write_sequence.h"
 #include "sim/route/route.h"
+#include "sim/sequence/read_ahead_sequence.h"
 #include "sim/sequence/simulated_sequence.h"
 #include "sim/weather/weather.h"
 
@@ -100,6 +101,8 @@ int RunSimCommand(int argc, char** argv) {
       {"realism", false, false, "all realism effects on: --gt-error --calib-error --far-scene "
                                 "--mixed-pixels --traffic --beam-divergence --lidar-dropouts "
                                 "--time-offset-ms 1 (an explicit --time-offset-ms wins)"},
+      {"threads", true, false, "frames rendered at once while others are written (default: one "
+                               "per core); the output is the same bytes for any count"},
   };
   auto args = CliArgs::Parse(argc, argv, specs);
   if (!args.ok()) {
@@ -173,6 +176,10 @@ int RunSimCommand(int argc, char** argv) {
   if (std::abs(*offset_ms) > 1000)
     return fail(fmt::format("--time-offset-ms must be within +-1000, not {}", *offset_ms), 2);
   options.radar_time_offset_us = int64_t(std::llround(*offset_ms * 1000.0));
+  auto threads = args->GetInt("threads", 0);
+  if (!threads) return fail(threads.error().message, 2);
+  if (*threads < 0 || *threads > 256)
+    return fail(fmt::format("--threads must be in [0, 256] (0: one per core), not {}", *threads), 2);
   const std::string which = args->GetOr("sensors", "lidar,radar");
   if (which == "lidar,radar" || which == "radar,lidar") {
   } else if (which == "lidar") {
@@ -225,8 +232,10 @@ int RunSimCommand(int argc, char** argv) {
   auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
   if (!seq) return fail(seq.error().message, 1);
   ProgressPrinter progress("sim");
+  // Frames are rendered ahead on every core while the previous ones are written.
+  const sim::ReadAheadSequence ahead(**seq, int(*threads));
   const Status written = sensors::WriteSequence(
-      **seq, out_dir, [&](size_t done, size_t total) { progress.Update(done, total); });
+      ahead, out_dir, [&](size_t done, size_t total) { progress.Update(done, total); });
   progress.Finish();
   if (!written) return fail(written.error().message, 1);
   fmt::print("{}\n", out_dir.string());

@@ -56,3 +56,26 @@ cc_test(
         "//third_party:doctest_main",
     ],
 )
+
+# Renders a sequence's frames ahead of its reader on worker threads (whiteout sim).
+cc_library(
+    name = "read_ahead_sequence",
+    srcs = ["read_ahead_sequence.cc"],
+    hdrs = ["read_ahead_sequence.h"],
+    linkopts = ["-pthread"],
+    deps = ["//sensors/sequence"],
+)
+
+cc_test(
+    name = "read_ahead_sequence_test",
+    srcs = ["read_ahead_sequence_test.cc"],
+    deps = [
+        ":read_ahead_sequence",
+        ":sequence",
+        "//sensors/sequence:boreas_folder",
+        "//sensors/sequence:write_sequence",
+        "//tests/support:shared_data",
+        "//third_party:doctest_main",
+        "@tbb",
+    ],
+)
