@@ -85,6 +85,7 @@ LidarSimulator::LidarSimulator(const World& world, const LidarConfig& config, co
     cos_elev_.push_back(static_cast<float>(std::cos(e * M_PI / 180.0)));
     sin_elev_.push_back(static_cast<float>(std::sin(e * M_PI / 180.0)));
   }
+  for (int m = 0; m < world.num_materials(); ++m) materials_.push_back(world.material(m));
   is_ground_material_.assign(static_cast<size_t>(world.num_materials()), 0);
   for (int m : {kMatAsphalt, kMatLanePaint, kMatConcrete}) {
     if (m < world.num_materials()) is_ground_material_[static_cast<size_t>(m)] = 1;
@@ -153,8 +154,10 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
       }
       const double t_abs = t_mid + FiringTimeOffsetS(k);
       scene.FirstHitPacket(o, dirs, min_range, max_range, t_abs, first);
+      // HashSeed({seed, k, l}), the firing's part hashed once.
+      const uint64_t firing_hash = HashSeedAppend(HashSeedAppend(kHashSeedStart, seed), static_cast<uint64_t>(k));
       for (int l = 0; l < kLasers; ++l) {
-        Rng rng(HashSeed({seed, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
+        Rng rng(HashSeedAppend(firing_hash, static_cast<uint64_t>(l)));
         const Eigen::Vector3f d_s(cos_elev_[static_cast<size_t>(l)] * ca,
                                   cos_elev_[static_cast<size_t>(l)] * sa,
                                   sin_elev_[static_cast<size_t>(l)]);
@@ -165,7 +168,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
         for (int pass = 0; pass < 8; ++pass) {
           if (pass > 0) hit = scene.FirstHit(o, d, near_m, max_range, t_abs);
           if (!hit) break;
-          const float tx = world_.material(hit->material_id).lidar_transmission;
+          const float tx = materials_[static_cast<size_t>(hit->material_id)].lidar_transmission;
           if (tx > 0 && rng.Uniform() < tx) {
             near_m = static_cast<float>(hit->range_m) + 0.05f;
             hit.reset();
@@ -178,7 +181,7 @@ boreas::LidarScan LidarSimulator::Sweep(int64_t stamp_us, const LidarPoseAt& T_l
         LidarEchoSource best_source = LidarEchoSource::kSurface;
         bool have = false;
         if (hit) {
-          const Material& m = world_.material(hit->material_id);
+          const Material& m = materials_[static_cast<size_t>(hit->material_id)];
           double rho = m.lidar_reflectivity;
           double cos_f = std::max(0.0, hit->cos_incidence);
           if (config_.dark_wet_dropouts) {
@@ -337,38 +340,46 @@ void LidarSimulator::MixEdges(std::vector<boreas::LidarPoint>& slots,
   const int lasers = static_cast<int>(cos_elev_.size());
   const double step = 2.0 * M_PI / n_fire;  // azimuth between firing centres
   const double pulse = config_.optics.pulse_half_length_m;
+  // Every laser's row on its own (firing k meets k + 1 of the same laser only), in
+  // parallel: the result does not depend on the order the rows are done in.
   std::vector<float> range(slots.size(), 0.0f);
-  for (size_t i = 0; i < slots.size(); ++i) {
-    if (state[i] != 1 + static_cast<int>(LidarEchoSource::kSurface)) continue;
-    const auto& p = slots[i];
-    range[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
-  }
-  std::vector<float> mixed = range;
-  for (int l = 0; l < lasers; ++l) {
-    for (int k = 0; k + 1 < n_fire; ++k) {
-      const size_t a = static_cast<size_t>(k) * lasers + l, b = a + static_cast<size_t>(lasers);
-      const double ra = range[a], rb = range[b];
-      if (ra <= 0 || rb <= 0 || std::abs(ra - rb) >= pulse || std::abs(ra - rb) < 1e-3) continue;
-      // Footprint diameter (top hat) and centre spacing at the edge; the edge lies
-      // uniformly between the two centres.
-      const double r = 0.5 * (ra + rb);
-      const double D = 2.0 * (config_.optics.beam_radius_exit_m + 0.5 * config_.optics.beam_divergence_rad * r);
-      const double s = r * step;
-      Rng rng(HashSeed({seed, 0x4d495850u /* "MIXP" */, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
-      const double x = rng.Uniform(0.0, s);
-      const double fa = std::clamp(0.5 - x / D, 0.0, 0.5);        // of beam a on b's surface
-      const double fb = std::clamp(0.5 - (s - x) / D, 0.0, 0.5);  // of beam b on a's surface
-      mixed[a] = static_cast<float>((1 - fa) * ra + fa * rb);
-      mixed[b] = static_cast<float>((1 - fb) * rb + fb * ra);
+  std::vector<float> mixed(slots.size(), 0.0f);
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, slots.size(), 4096), [&](const tbb::blocked_range<size_t>& br) {
+    for (size_t i = br.begin(); i != br.end(); ++i) {
+      if (state[i] != 1 + static_cast<int>(LidarEchoSource::kSurface)) continue;
+      const auto& p = slots[i];
+      range[i] = mixed[i] = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);
     }
-  }
-  for (size_t i = 0; i < slots.size(); ++i) {
-    if (range[i] <= 0 || mixed[i] == range[i]) continue;
-    const float g = mixed[i] / range[i];
-    slots[i].x *= g;
-    slots[i].y *= g;
-    slots[i].z *= g;
-  }
+  });
+  tbb::parallel_for(tbb::blocked_range<int>(0, lasers), [&](const tbb::blocked_range<int>& br) {
+    for (int l = br.begin(); l != br.end(); ++l) {
+      for (int k = 0; k + 1 < n_fire; ++k) {
+        const size_t a = static_cast<size_t>(k) * lasers + l, b = a + static_cast<size_t>(lasers);
+        const double ra = range[a], rb = range[b];
+        if (ra <= 0 || rb <= 0 || std::abs(ra - rb) >= pulse || std::abs(ra - rb) < 1e-3) continue;
+        // Footprint diameter (top hat) and centre spacing at the edge; the edge lies
+        // uniformly between the two centres.
+        const double r = 0.5 * (ra + rb);
+        const double D = 2.0 * (config_.optics.beam_radius_exit_m + 0.5 * config_.optics.beam_divergence_rad * r);
+        const double s = r * step;
+        Rng rng(HashSeed({seed, 0x4d495850u /* "MIXP" */, static_cast<uint64_t>(k), static_cast<uint64_t>(l)}));
+        const double x = rng.Uniform(0.0, s);
+        const double fa = std::clamp(0.5 - x / D, 0.0, 0.5);        // of beam a on b's surface
+        const double fb = std::clamp(0.5 - (s - x) / D, 0.0, 0.5);  // of beam b on a's surface
+        mixed[a] = static_cast<float>((1 - fa) * ra + fa * rb);
+        mixed[b] = static_cast<float>((1 - fb) * rb + fb * ra);
+      }
+    }
+  });
+  tbb::parallel_for(tbb::blocked_range<size_t>(0, slots.size(), 4096), [&](const tbb::blocked_range<size_t>& br) {
+    for (size_t i = br.begin(); i != br.end(); ++i) {
+      if (range[i] <= 0 || mixed[i] == range[i]) continue;
+      const float g = mixed[i] / range[i];
+      slots[i].x *= g;
+      slots[i].y *= g;
+      slots[i].z *= g;
+    }
+  });
 }
 
 }  // namespace whiteout::sim

@@ -116,6 +116,7 @@ class LidarSimulator {
   LidarWeatherModel weather_model_;
   std::vector<float> cos_elev_, sin_elev_;
   std::vector<uint8_t> is_ground_material_;
+  std::vector<Material> materials_;  // the world's, copied: looked up once per ray
 };
 
 }  // namespace whiteout::sim

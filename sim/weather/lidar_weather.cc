@@ -65,11 +65,6 @@ LidarWeatherModel::LidarWeatherModel(const Weather& weather, const LidarOptics& 
   }
 }
 
-double LidarWeatherModel::Transmission(double range_m) const {
-  if (alpha_ <= 0) return 1.0;
-  return std::exp(-2.0 * alpha_ * range_m);
-}
-
 double LidarWeatherModel::Overlap(double range_m) const {
   if (range_m <= optics_.overlap_start_m) return 0.0;
   if (range_m >= optics_.overlap_full_m) return 1.0;

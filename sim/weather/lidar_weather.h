@@ -45,7 +45,10 @@ class LidarWeatherModel {
   // Extinction of the hard-target path, 1/m (fog + snow + rain).
   double extinction_per_m() const { return alpha_; }
   // Two-way transmission to range r.
-  double Transmission(double range_m) const;
+  double Transmission(double range_m) const {  // inline: called for every lidar ray
+    if (alpha_ <= 0) return 1.0;
+    return std::exp(-2.0 * alpha_ * range_m);
+  }
   // Receiver overlap factor in [0, 1].
   double Overlap(double range_m) const;
   // 0 (dry) .. 1 (fully wet road surface).

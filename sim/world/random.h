@@ -16,10 +16,14 @@ inline uint64_t SplitMix64(uint64_t x) {
   return x ^ (x >> 31);
 }
 
-// Order-sensitive hash of a list of integers.
+// Order-sensitive hash of a list of integers, one value at a time: HashSeed({a, b, c}) ==
+// HashSeedAppend(HashSeedAppend(HashSeedAppend(kHashSeedStart, a), b), c), so that a loop
+// hashes its outer indices once and only the inner one per draw.
+constexpr uint64_t kHashSeedStart = 0x243F6A8885A308D3ull;
+inline uint64_t HashSeedAppend(uint64_t h, uint64_t value) { return SplitMix64(h ^ SplitMix64(value)); }
 inline uint64_t HashSeed(std::initializer_list<uint64_t> values) {
-  uint64_t h = 0x243F6A8885A308D3ull;
-  for (uint64_t v : values) h = SplitMix64(h ^ SplitMix64(v));
+  uint64_t h = kHashSeedStart;
+  for (uint64_t v : values) h = HashSeedAppend(h, v);
   return h;
 }
 
