@@ -2,6 +2,7 @@
 # ./whiteout bench: runs every benchmark binary and prints its figures.
 # ./whiteout bench repeat-windows OUT [START_M:LENGTH_M ...]: the repeat table of the three
 # pipelines in clear weather and the snowstorm (hours; apps/bench/repeat_windows.sh).
+# Last, `whiteout sim` end to end against its frames/s targets (apps/bench/sim_speed.sh).
 set -uo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" == repeat-windows ]]; then
@@ -21,4 +22,10 @@ for t in $targets; do
   echo "== $t"
   "$bin" "$@" || status=1
 done
+echo "== whiteout sim end to end (apps/bench/sim_speed.sh)"
+if bazel build -c opt //apps:whiteout; then
+  WHITEOUT_BIN="$PWD/bazel-bin/apps/whiteout" apps/bench/sim_speed.sh || status=1
+else
+  status=1
+fi
 exit $status
