@@ -23,6 +23,15 @@ constexpr uint64_t kSaltSweep = 0x53574550;  // "SWEP"
 
 double DbToLinear(double db) { return std::pow(10.0, db / 10.0); }
 
+// std::lround of a float (halves away from zero), inline: called for every range bin.
+// Below 2^22 the truncation and the fraction x - trunc(x) are exact in float.
+long RoundHalfAway(float x) {
+  if (!(std::abs(x) < 4194304.0f)) return std::lround(x);
+  const long t = static_cast<long>(x);
+  const float frac = x - static_cast<float>(t);
+  return frac >= 0.5f ? t + 1 : frac <= -0.5f ? t - 1 : t;
+}
+
 uint64_t AzimuthSalt(uint64_t salt, int64_t stamp_us, int azimuth) {
   return internal::SplitMix64(salt ^ internal::SplitMix64(uint64_t(stamp_us)) ^
                               (uint64_t(azimuth) << 40));
@@ -266,8 +275,9 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
       if (W > 0) {
         for (int k = -W; k <= W; ++k) {
           if (k == 0) continue;
-          const float* s = signal.data() + size_t((a + k + M) % M) * N;
-          for (int b = 0; b < N; ++b) leak[b] += s[b];
+          // Element by element as a scalar loop would add, in SIMD packets.
+          Eigen::Map<Eigen::ArrayXf>(leak.data(), N) +=
+              Eigen::Map<const Eigen::ArrayXf>(signal.data() + size_t((a + k + M) % M) * N, N);
         }
       }
       // Ambient floor for this azimuth: interpolate the grid in azimuth, then range.
@@ -292,7 +302,7 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
         noise *= inv_looks * floor_lin;
         const float p = gain * (sig[b] + side_az * leak[b]) + noise + feedthrough_[b];
         const float counts = float(c.noise_counts) + 10.0f * std::log10(std::max(p, 1e-12f)) * counts_per_db;
-        out[b] = uint8_t(std::clamp(std::lround(counts), 0L, 255L));
+        out[b] = uint8_t(std::clamp(RoundHalfAway(counts), 0L, 255L));
       }
     }
   });
