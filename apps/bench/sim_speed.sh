@@ -25,19 +25,19 @@ status=0
 # name, sensor, target frames/s, options
 run() {
   local name="$1" sensor="$2" target="$3"; shift 3
-  local out="$TMP/$name" t0 t1
-  t0=$(date +%s.%N)
+  local out="$TMP/$name" times n
   # shellcheck disable=SC2086
-  "$W" sim --route "$DRIVE" --start-m "$START_M" --length-m "$LENGTH_M" --sensors "$sensor" \
-    --seed 1 "$@" ${WHITEOUT_SIM_ARGS:-} --out "$out" >"$TMP/$name.log" 2>&1 ||
+  times=$( { TIMEFORMAT='%R %U %S'; time "$W" sim --route "$DRIVE" --start-m "$START_M" \
+    --length-m "$LENGTH_M" --sensors "$sensor" --seed 1 "$@" ${WHITEOUT_SIM_ARGS:-} --out "$out" \
+    >"$TMP/$name.log" 2>&1; } 2>&1 ) ||
     { echo "sim_speed $name: whiteout sim failed:"; tail -3 "$TMP/$name.log"; status=1; return; }
-  t1=$(date +%s.%N)
-  local n
   n=$(find "$out" -path "*/$sensor/*" -type f | wc -l)
-  awk -v name="$name" -v n="$n" -v t0="$t0" -v t1="$t1" -v target="$target" 'BEGIN {
-    s = t1 - t0; r = n / s
-    printf "sim_speed %-22s %4d frames in %6.2f s = %5.1f frames/s (target >= %s: %s)\n",
-           name, n, s, r, target, (r >= target ? "met" : "below")
+  # Wall clock is what a user waits; CPU seconds (user + system, all threads) are the work,
+  # and n / (CPU / cores) the rate the cores would give with nobody else on them.
+  echo "$times" | awk -v name="$name" -v n="$n" -v target="$target" -v cores="$(nproc)" '{
+    r = n / $1; cpu = $2 + $3
+    printf "sim_speed %-16s %4d frames in %6.2f s = %5.1f frames/s (target >= %s: %s); CPU %6.2f s = %4.0f ms/frame, %5.1f frames/s on %d idle cores\n",
+           name, n, $1, r, target, (r >= target ? "met" : "below"), cpu, 1000 * cpu / n, n * cores / cpu, cores
   }'
   rm -rf "$out"
 }
