@@ -45,7 +45,6 @@ cc_library(
         "//sensors/lidar",
         "//sensors/radar",
         "//sensors/sequence",
-        "@tbb",
     ],
 )
 

@@ -3,8 +3,6 @@
 #include <chrono>
 #include <string>
 
-#include <tbb/global_control.h>
-
 namespace whiteout::runner {
 
 using geometry::SE3;
@@ -44,22 +42,6 @@ Result<cloud::PointCloud> FeatureSource::Frame(size_t index) {
   if (!out.ok())
     return Error{seq_.Name() + " " + SensorName(sensor_) + " frame " + std::to_string(index) +
                  ": " + out.error().message};
-  return out;
-}
-
-Result<cloud::PointCloud> FeatureSource::Next(size_t index, size_t end) {
-  Result<cloud::PointCloud> out = Error{""};
-  if (ahead_.valid() && ahead_index_ == index) {
-    out = ahead_.get();
-  } else {
-    if (ahead_.valid()) ahead_.wait();  // a frame nobody asked for: let it finish first
-    out = Frame(index);
-  }
-  if (index + 1 < end &&
-      tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism) > 1) {
-    ahead_index_ = index + 1;
-    ahead_ = std::async(std::launch::async, [this, next = index + 1] { return Frame(next); });
-  }
   return out;
 }
 

@@ -4,7 +4,6 @@
 #pragma once
 
 #include <cstddef>
-#include <future>
 
 #include "apps/runner/odometry_config.h"
 #include "core/base/result.h"
@@ -32,15 +31,9 @@ class FeatureSource {
 
   // Reads and preprocesses frame `index`; the error names the sequence and the frame.
   Result<cloud::PointCloud> Frame(size_t index);
-  // Frame(index) for a run through frames in order up to `end`: with more than one thread
-  // allowed (TBB's limit), frame index + 1 is read and preprocessed on another thread while
-  // the caller estimates this one. The same scans as Frame, in the same order.
-  Result<cloud::PointCloud> Next(size_t index, size_t end);
   double preprocess_seconds() const { return preprocess_s_; }  // summed over Frame calls
 
  private:
-  std::future<Result<cloud::PointCloud>> ahead_;
-  size_t ahead_index_ = 0;
   const sensors::Sequence& seq_;
   sensors::Sensor sensor_;
   lidar::LidarPreprocessor lidar_;

@@ -36,7 +36,7 @@ Result<OdometryRun> RunOdometry(const sensors::Sequence& seq, const OdometryRunC
   FeatureSource features(seq, config);
   OdometryRun run;
   for (size_t i = first; i < *end; ++i) {
-    auto scan = features.Next(i, *end);
+    auto scan = features.Frame(i);
     if (!scan.ok()) return scan.error();
     auto out = odometry->Push(std::move(*scan));
     if (!out.ok())

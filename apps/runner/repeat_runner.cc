@@ -20,7 +20,7 @@ Result<RepeatResult> RunRepeat(const sensors::Sequence& seq, const map::PoseGrap
   FeatureSource features(seq, config.odometry);
   RepeatResult out;
   for (size_t i = 0; i < *end; ++i) {
-    auto scan = features.Next(i, *end);
+    auto scan = features.Frame(i);
     if (!scan.ok()) return scan.error();
     auto frame = repeat->Push(std::move(*scan));
     if (!frame.ok())

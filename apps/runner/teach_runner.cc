@@ -26,7 +26,7 @@ Result<TeachResult> RunTeach(const sensors::Sequence& seq, const TeachRunConfig&
   FeatureSource features(seq, config.odometry);
   TeachResult out;
   for (size_t i = 0; i < *end; ++i) {
-    auto scan = features.Next(i, *end);
+    auto scan = features.Frame(i);
     if (!scan.ok()) return scan.error();
     auto frame = teach->Push(std::move(*scan));
     if (!frame.ok())
