@@ -28,7 +28,8 @@ using testing::SharedDataPath;
 struct Fixture {
   std::unique_ptr<sim::SimulatedSequence> teach, repeat;
   map::PoseGraph map;
-  // The repeat drive from 30 m to 85 m along the teach path (before its stop at the lights).
+  // The repeat drive from 30 m to 85 m along the teach path (before its stop at the lights),
+  // lidar and radar.
   std::unique_ptr<sim::SimulatedSequence> started_off;
 };
 
@@ -66,7 +67,6 @@ const Fixture& Taught() {
       if (i > 0) along_m += (teach_path[i] - teach_path[i - 1]).norm();
       first_85m.push_back(teach_path[i]);
     }
-    options.with_radar = false;
     auto off = sim::SimulatedSequence::Create(testing::RouteAlongTeach(*second, first_85m, 30.0),
                                               options);
     REQUIRE_MESSAGE(off.ok(), off.error().message);
@@ -122,6 +122,23 @@ TEST_CASE("lidar-to-lidar: the drive starts 30 m from where the prior says") {
   REQUIRE(o.first_after_us >= 0);
   CHECK(o.first_after_us - start_us <= 5'000'000);
   CHECK(o.localized_after >= 0.9 * o.frames_after);
+}
+
+TEST_CASE("radar-to-lidar: the drive starts 30 m from where the prior says") {
+  const Fixture& f = Taught();
+  const sim::SimulatedSequence& live = *f.started_off;
+  const int64_t start_us = live.FrameTimes(Sensor::kRadar).front();
+  auto config = runner::RepeatRunConfig::For(Sensor::kRadar, "lidar");
+  REQUIRE(config.ok());
+  auto result = runner::RunRepeat(live, f.map, *config);
+  REQUIRE_MESSAGE(result.ok(), result.error().message);
+  const testing::RecoveryOutcome o = testing::CheckRecovery(
+      *f.teach, Sensor::kLidar, live, Sensor::kRadar, *result, start_us, "radar start 30 m off, lidar map");
+  CHECK(o.frames_after >= 16);
+  CHECK(o.wrong == 0);
+  REQUIRE(o.first_after_us >= 0);
+  CHECK(o.first_after_us - start_us <= 5'000'000);
+  CHECK(o.localized_after >= 0.8 * o.frames_after);
 }
 
 TEST_CASE(
