@@ -19,17 +19,7 @@ using geometry::Vector6d;
 
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
-struct Accumulator {
-  NormalEquations<6> ne;
-  size_t matched = 0;
-  double sq_dist = 0.0;
-  Accumulator& operator+=(const Accumulator& o) {
-    ne += o.ne;
-    matched += o.matched;
-    sq_dist += o.sq_dist;
-    return *this;
-  }
-};
+using Accumulator = RigidMatchSums;
 
 }  // namespace
 

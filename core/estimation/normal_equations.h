@@ -3,6 +3,8 @@
 // free dimensions only (the others stay at zero) and returns H^-1 as the covariance.
 #pragma once
 
+#include <cstddef>
+
 #include <Eigen/Cholesky>
 #include <Eigen/Core>
 #include <array>
@@ -75,6 +77,20 @@ struct NormalEquations {
     std::array<bool, N> all;
     all.fill(true);
     return Solve(all, covariance);
+  }
+};
+
+// What one pass of a rigid (6-dof) registration sums over the matched points: the normal
+// equations, how many matched and their squared distances (a TBB reduction's body).
+struct RigidMatchSums {
+  NormalEquations<6> ne;
+  size_t matched = 0;
+  double sq_dist = 0.0;
+  RigidMatchSums& operator+=(const RigidMatchSums& o) {
+    ne += o.ne;
+    matched += o.matched;
+    sq_dist += o.sq_dist;
+    return *this;
   }
 };
 
