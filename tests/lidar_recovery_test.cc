@@ -106,39 +106,33 @@ TEST_CASE(
   SilentFor30s(Sensor::kLidar, "lidar silent 30 s");
 }
 
-TEST_CASE("lidar-to-lidar: the drive starts 30 m from where the prior says") {
+// The live `sensor` from 30 m along the teach path: the prior puts the start at the map's
+// first vertex. At least `min_frames` frames, `min_share` of them localized.
+void StartsOff30m(Sensor sensor, const char* what, size_t min_frames, double min_share) {
   const Fixture& f = Taught();
-  // The prior puts the start at the map's first vertex; the drive starts 30 m along.
   const sim::SimulatedSequence& live = *f.started_off;
-  const int64_t start_us = live.FrameTimes(Sensor::kLidar).front();
-  auto config = runner::RepeatRunConfig::For(Sensor::kLidar, "lidar");
+  const int64_t start_us = live.FrameTimes(sensor).front();
+  auto config = runner::RepeatRunConfig::For(sensor, "lidar");
   REQUIRE(config.ok());
   auto result = runner::RunRepeat(live, f.map, *config);
   REQUIRE_MESSAGE(result.ok(), result.error().message);
-  const testing::RecoveryOutcome o = testing::CheckRecovery(
-      *f.teach, Sensor::kLidar, live, Sensor::kLidar, *result, start_us, "lidar start 30 m off");
-  CHECK(o.frames_after >= 40);
+  const testing::RecoveryOutcome o =
+      testing::CheckRecovery(*f.teach, Sensor::kLidar, live, sensor, *result, start_us, what);
+  CHECK(o.frames_after >= min_frames);
   CHECK(o.wrong == 0);
   REQUIRE(o.first_after_us >= 0);
   CHECK(o.first_after_us - start_us <= 5'000'000);
-  CHECK(o.localized_after >= 0.9 * o.frames_after);
+  CHECK(o.localized_after >= min_share * o.frames_after);
 }
 
+TEST_CASE("lidar-to-lidar: the drive starts 30 m from where the prior says") {
+  StartsOff30m(Sensor::kLidar, "lidar start 30 m off", 40, 0.9);
+}
+
+// At 4 Hz the first scan (its motion not known yet) and a first search that fails are a
+// ninth of this drive's 18 scans.
 TEST_CASE("radar-to-lidar: the drive starts 30 m from where the prior says") {
-  const Fixture& f = Taught();
-  const sim::SimulatedSequence& live = *f.started_off;
-  const int64_t start_us = live.FrameTimes(Sensor::kRadar).front();
-  auto config = runner::RepeatRunConfig::For(Sensor::kRadar, "lidar");
-  REQUIRE(config.ok());
-  auto result = runner::RunRepeat(live, f.map, *config);
-  REQUIRE_MESSAGE(result.ok(), result.error().message);
-  const testing::RecoveryOutcome o = testing::CheckRecovery(
-      *f.teach, Sensor::kLidar, live, Sensor::kRadar, *result, start_us, "radar start 30 m off, lidar map");
-  CHECK(o.frames_after >= 16);
-  CHECK(o.wrong == 0);
-  REQUIRE(o.first_after_us >= 0);
-  CHECK(o.first_after_us - start_us <= 5'000'000);
-  CHECK(o.localized_after >= 0.8 * o.frames_after);
+  StartsOff30m(Sensor::kRadar, "radar start 30 m off, lidar map", 16, 0.8);
 }
 
 TEST_CASE(
