@@ -184,22 +184,9 @@ void SweepScene::FirstHitPacket(const Eigen::Vector3f& o, std::span<const Eigen:
     const size_t m = std::min<size_t>(16, n - base);
     for (size_t i = 0; i < 16; ++i) {
       const size_t k = base + std::min(i, m - 1);
-      const Eigen::Vector3f& d = dirs[k];
       valid[i] = i < m ? -1 : 0;
-      rh.ray.org_x[i] = o.x();
-      rh.ray.org_y[i] = o.y();
-      rh.ray.org_z[i] = o.z();
-      rh.ray.dir_x[i] = d.x();
-      rh.ray.dir_y[i] = d.y();
-      rh.ray.dir_z[i] = d.z();
-      rh.ray.tnear[i] = near_m;
-      rh.ray.tfar[i] = out[k] ? float(out[k]->range_m) : far_m;
-      rh.ray.time[i] = tau;
-      rh.ray.mask[i] = 0xFFFFFFFFu;
-      rh.ray.id[i] = unsigned(i);
-      rh.ray.flags[i] = 0;
-      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      internal::SetRayHit16Lane(rh, i, o, dirs[k], near_m,
+                                out[k] ? float(out[k]->range_m) : far_m, tau);
     }
     rtcIntersect16(valid, impl_->scene, &context, &rh);
     for (size_t i = 0; i < m; ++i) {

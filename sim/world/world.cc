@@ -188,22 +188,8 @@ void World::FirstHitPacket(const Eigen::Vector3f& origin_local,
     alignas(64) int valid[16];
     const size_t m = std::min<size_t>(16, n - base);
     for (size_t i = 0; i < 16; ++i) {
-      const Eigen::Vector3f& d = dirs[base + std::min(i, m - 1)];
       valid[i] = i < m ? -1 : 0;
-      rh.ray.org_x[i] = origin_local.x();
-      rh.ray.org_y[i] = origin_local.y();
-      rh.ray.org_z[i] = origin_local.z();
-      rh.ray.dir_x[i] = d.x();
-      rh.ray.dir_y[i] = d.y();
-      rh.ray.dir_z[i] = d.z();
-      rh.ray.tnear[i] = near_m;
-      rh.ray.tfar[i] = far_m;
-      rh.ray.time[i] = 0;
-      rh.ray.mask[i] = 0xFFFFFFFFu;
-      rh.ray.id[i] = static_cast<unsigned>(i);
-      rh.ray.flags[i] = 0;
-      rh.hit.geomID[i] = RTC_INVALID_GEOMETRY_ID;
-      rh.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+      internal::SetRayHit16Lane(rh, i, origin_local, dirs[base + std::min(i, m - 1)], near_m, far_m, 0.f);
     }
     rtcIntersect16(valid, impl_->scene, &context, &rh);
     for (size_t i = 0; i < m; ++i) {
