@@ -33,6 +33,8 @@ struct RadarConfig {
   // every hit a point target, R^-range_exponent. Measured on the real RADIATE CTS350-X
   // frames: the per-10 m-band median power falls by only 8 counts (2.6 dB) from 0-10 m
   // to 90-100 m, as distributed returns do, where point-target fall-off would be 20 dB.
+  // Each ray's return then covers the range its cell's footprint spans on the surface
+  // (metres on the road at grazing incidence), not one point at the ray's range.
   bool extended_surfaces = false;
   double incidence_exponent = 2.0;  // Lambert backscatter: cos(incidence)^2
   double range_sigma_m = 0.08;      // main lobe of the range response (range spread)

@@ -176,11 +176,22 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
     for (int t = lo; t < hi; ++t) sig[b0 + t] += pw * k[t];
   };
 
+  // A distributed return covers the range its ray cell's footprint spans on the surface
+  // (extended_surfaces): the angular cell a ray stands for, in azimuth and elevation.
+  const double cell_az = c.rays_azimuth > 1 ? 1.5 * bw / c.rays_azimuth : bw;
+  const double cell_el = (fan_hi - fan_lo) / c.rays_elevation;
+  // Footprints shorter than this are deposited as a point through the range response.
+  const double min_spread_m = 4.0 * c.resolution_m;
+
   tbb::parallel_for(tbb::blocked_range<int>(0, M), [&](const tbb::blocked_range<int>& range) {
     std::array<RadarHit, 16> hits;
     std::array<float, kMaxRays> weights;
     std::array<Eigen::Vector3d, kMaxRays> dirs;
+    std::array<Eigen::Vector3d, kMaxRays> tangent_az, tangent_el;
+    // Footprint returns of one azimuth as a difference array over the bins (power a bin).
+    std::vector<double> spread(c.extended_surfaces ? N + 1 : 0, 0.0);
     for (int a = range.begin(); a != range.end(); ++a) {
+      int spread_lo = N, spread_hi = -1;
       internal::FastRandom rng(seed, AzimuthSalt(kSaltRays, stamp_us, a));
       internal::ExpStream expo(&rng);
       float* sig = signal.data() + size_t(a) * N;
@@ -203,6 +214,9 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
           const double ca = std::cos(theta + delta), sa = std::sin(theta + delta);
           // Radar frame: z points down, so upward elevation is -z.
           dirs[n_rays] = C * Eigen::Vector3d(ca * std::cos(e), sa * std::cos(e), -std::sin(e));
+          tangent_az[n_rays] = C * Eigen::Vector3d(-sa, ca, 0.0);
+          tangent_el[n_rays] =
+              C * Eigen::Vector3d(-ca * std::sin(e), -sa * std::sin(e), -std::cos(e));
           weights[n_rays] = float(g_az * g_el);
           wsum += g_az * g_el;
           ++n_rays;
@@ -234,11 +248,36 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
           double p = snr10 * w * hit.reflectivity * cos_k * patch * through *
                      std::pow(10.0 / R, c.range_exponent - (c.extended_surfaces ? 2.0 : 0.0)) *
                      std::exp(-atten_k * R);
-          p *= expo.Next();  // speckle: Rayleigh amplitude, exponential power
           through *= double(hit.transmission) * double(hit.transmission);
           if (p <= 0) continue;
-          deposit(sig, R + shift, p);
-          if (p > ghost_min) deposit(sig, 2.0 * R + shift, p * ghost_gain);
+          // A surface seen at incidence i spreads the cell over dR = R |n . dd| / cos i in
+          // range (R = D / (n . d) on a plane): the road and terrain at grazing incidence
+          // over metres, a facade seen face-on within a bin.
+          double extent_m = 0.0;
+          if (c.extended_surfaces) {
+            const Eigen::Vector3d n = hit.normal.cast<double>();
+            const double slope = std::abs(n.dot(tangent_az[r])) * cell_az +
+                                 std::abs(n.dot(tangent_el[r])) * cell_el;
+            extent_m = std::min(R, R * slope / std::max(0.05, double(hit.cos_incidence)));
+          }
+          if (extent_m >= min_spread_m) {
+            // Speckle is drawn per bin once the footprints are summed (below); a spread
+            // return is no point scatterer to make a double-bounce ghost.
+            const double lo_bins = (R + shift - 0.5 * extent_m - c.range_offset_m) / c.resolution_m;
+            const int b0 = std::max(0, int(std::ceil(lo_bins)));
+            const int b1 = std::min(N, int(std::ceil(lo_bins + extent_m / c.resolution_m)));
+            if (b1 > b0) {
+              const double per_bin = p / (extent_m / c.resolution_m);
+              spread[b0] += per_bin;
+              spread[b1] -= per_bin;
+              spread_lo = std::min(spread_lo, b0);
+              spread_hi = std::max(spread_hi, b1);
+            }
+          } else {
+            p *= expo.Next();  // speckle: Rayleigh amplitude, exponential power
+            deposit(sig, R + shift, p);
+            if (p > ghost_min) deposit(sig, 2.0 * R + shift, p * ghost_gain);
+          }
           if (h == 0 && c.facade_multipath && hit.permittivity > 0)
             Mirror(c, scene, origin, d, hit, w, shift, max_range, scan.azimuth_times_us[a], &expo,
                    [&](double r, double pw) {
@@ -247,6 +286,14 @@ boreas::RadarScan RadarSimulator::Simulate(const RadarScene& scene, const RadarM
           if (through < 1e-4) break;
         }
       }
+      // The footprints' power, each bin its own speckle (a distributed return sums many
+      // scatterers in every bin).
+      double level = 0.0;
+      for (int b = spread_lo; b <= std::min(spread_hi, N - 1); ++b) {
+        level += spread[b];
+        if (level > 0.0) sig[b] += float(level * expo.Next());
+      }
+      if (spread_hi >= 0) std::fill(spread.begin() + spread_lo, spread.begin() + spread_hi + 1, 0.0);
       if (clutter1 > 0) {
         // Precipitation volume clutter: beam volume ~ R^2 against R^-4 spreading.
         const int b_end = std::min(N, int((weather.clutter_max_range_m - c.range_offset_m) / c.resolution_m));

@@ -31,7 +31,9 @@ class FakeScene : public RadarScene {
       if (std::abs(dn) < 1e-9) continue;
       const double t = (p.point - o.cast<double>()).dot(p.normal) / dn;
       if (t <= 0 || t > far_m) continue;
-      hits.push_back({float(t), float(std::abs(dn)), p.reflectivity, p.transmission});
+      RadarHit hit{float(t), float(std::abs(dn)), p.reflectivity, p.transmission};
+      hit.normal = (dn > 0 ? -p.normal : p.normal).cast<float>();  // facing the ray's origin
+      hits.push_back(hit);
     }
     std::sort(hits.begin(), hits.end(), [](auto& a, auto& b) { return a.range_m < b.range_m; });
     const int n = std::min<int>(hits.size(), out.size());
@@ -178,6 +180,34 @@ TEST_CASE("returns land at their range, in their azimuths, and past a semi-trans
   // Oblique walls are weaker than normal ones at the same range (incidence).
   const double az45 = 50;  // 45 degrees clockwise
   CHECK(s.Row(int(az45))[BinOf(c, 35 * std::sqrt(2.0))] < s.Row(0)[b35]);
+}
+
+TEST_CASE("distributed returns: the road at grazing incidence spreads over its footprint") {
+  // Each ray stands for a cell of the fan; on the road at grazing incidence that cell covers
+  // metres of range (dR = R tan(i) dElevation), so the road is a smooth clutter, not a spike
+  // at each ray's range: spikes sit at ranges fixed to the sensor (h / tan of the ray's
+  // elevation) and the BFAR detector finds them in every scan wherever the vehicle is.
+  RadarConfig c;  // the Boreas fan, -12..+8 deg
+  c.extended_surfaces = true;
+  auto sim = RadarSimulator::Create(c);
+  FakeScene road;
+  road.planes.push_back({{0, 0, 0}, {0, 0, 1}, 0.3f, 0.0f});
+  size_t road_targets = 0;
+  for (uint64_t seed : {1, 2, 3}) {
+    const auto s = sim->Simulate(road, Moving(0), 1000000, seed);
+    auto targets = radar::DetectRadarTargets(s);
+    REQUIRE(targets.ok());
+    for (const auto& t : targets->points) road_targets += t.position.norm() > 15.0;
+  }
+  // Point deposits gave 1,236 a scan here (1,921 in all, nearly five an azimuth). What is left
+  // sits at 10-15 m, where the fan's lower edge (-12 deg from 2 m) meets the road.
+  MESSAGE("BFAR targets a scan beyond 15 m on an empty road: ", road_targets / 3.0);
+  CHECK(road_targets / 3.0 < 100);
+  // A wall seen face-on stays a point return at its range.
+  FakeScene wall = road;
+  wall.planes.push_back({{30, 0, 0}, {-1, 0, 0}, 1.0f, 0.0f});
+  const auto s = sim->Simulate(wall, Moving(0), 1000000, 4);
+  CHECK(std::abs(PeakBin(s, 0, BinOf(c, 20), BinOf(c, 40)) - BinOf(c, 30)) <= 2);
 }
 
 TEST_CASE("Doppler shifts ranges by beta times the radial velocity") {
