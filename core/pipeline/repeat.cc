@@ -16,6 +16,16 @@ namespace {
 // At most this many re-searches along the map's chain for the closest vertex (each reaches
 // LocalizationPriorConfig::search_window vertices further: 20 x 5 x 10 m = 1 km).
 constexpr int kMaxPriorHops = 20;
+
+// What a robot known to drive the taught route is known to: within a metre along and across
+// it and 0.1 rad in heading of where it was last placed, the along-track term growing with
+// the square of a gap the odometry did not see (accel_sigma the speed change it allows).
+Matrix6d OnRouteCovariance(double gap_s, double accel_sigma_mps2) {
+  const double along_m = 1.0 + 0.5 * accel_sigma_mps2 * gap_s * gap_s;
+  Matrix6d cov = Matrix6d::Zero();
+  cov.diagonal() << along_m * along_m, 1.0, 1.0, 0.01, 0.01, 0.01;
+  return cov;
+}
 }  // namespace
 
 Repeat::Repeat(Odometry odometry, std::unique_ptr<map::PoseGraph> map, Localizer localizer,
@@ -92,7 +102,6 @@ Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
     // along-track uncertainty growing with the square of the gap. (A velocity held in SE(3)
     // over 30 s would turn the robot by whatever yaw rate it last had.) The repeat is lost
     // until it finds the map again, and this drive's run ends where the sensor fell silent.
-    const double along_m = 1.0 + 0.5 * localizer_.config().gap_accel_sigma_mps2 * gap_s * gap_s;
     double ahead_m = since_at_last_features_.T_ra().T.Translation().norm() +
                      std::abs(last_features_.twist(0)) * gap_s;
     map::VertexId m = m_prime_;
@@ -104,10 +113,9 @@ Result<RepeatFrame> Repeat::Push(cloud::PointCloud features) {
       ahead_m -= length_m;
       m = *next;
     }
-    Matrix6d cov = Matrix6d::Zero();
-    cov.diagonal() << along_m * along_m, 1.0, 1.0, 0.01, 0.01, 0.01;
     m_prime_ = m;
-    T_rprime_mprime_ = {T_rprime_mprime_.T, cov};
+    T_rprime_mprime_ = {T_rprime_mprime_.T,
+                        OnRouteCovariance(gap_s, localizer_.config().gap_accel_sigma_mps2)};
     since_rprime_.Reset(f);
     awaiting_motion_ = true;
     lost_ = true;
@@ -171,6 +179,13 @@ Localization Repeat::LocalizeScan(const OdometryEstimate& f, const cloud::PointC
     prior = std::move(further);
   }
   const bool search = searching(f.stamp_us);
+  // Lost with the odometry running: the prior compounds odometry and the map's edges, whose
+  // covariances know nothing of a turn the teach or this drive's odometry got wrong (a
+  // radar-to-radar repeat with every realism effect stayed 23 s "disagreeing with the
+  // prior" to the end of its 1 km, its results matching 95 % and 0.11 m lateral RMSE from the
+  // truth). Searching again, it is no surer of the pose than of a robot on the taught route.
+  if (search && localized_once_ && !lost_)
+    prior->T_rm_check.covariance += OnRouteCovariance(0.0, lc.gap_accel_sigma_mps2);
   if (prior->distance_m > lc.max_vertex_distance_m && !search) {
     result.status = LocalizationStatus::kNoVertexNear;
     result.vertex = prior->m;

@@ -160,6 +160,46 @@ TEST_CASE("after the sensor falls silent the repeat is lost, then searches and l
   }
 }
 
+TEST_CASE("a map edge wrong beyond its covariance: the repeat is lost, then localizes again") {
+  // The prior composes the teach odometry's edges; where the teach odometry erred more than
+  // its covariance says (a radar turn), every result past that edge disagrees with the prior.
+  // Once lost, the repeat holds its prior no tighter than a robot on the taught route.
+  Taught t = TeachLidarMap();
+  const auto vertices = t.map.RunVertices(map::kTeachRun);
+  REQUIRE(vertices.size() >= 4);
+  const map::Edge* edge = t.map.FindEdge(vertices[1], vertices[2]);
+  REQUIRE(edge != nullptr);
+  map::Edge wrong = *edge;
+  wrong.T_to_from = SE3(geometry::SO3::RotZ(0.1), {0.0, 1.0, 0.0}) * wrong.T_to_from;
+  REQUIRE(t.map.SetEdge(wrong).ok());
+  const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
+  LocalizationConfig config = LocalizationConfig::LidarToLidar();
+  config.lost_after_s = 0.25;
+  auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
+  REQUIRE(repeat.ok());
+  int lost = 0, wrong_localized = 0;
+  bool localized_once = false, recovered = false;
+  for (size_t i = 0; i < live.scans.size(); ++i) {
+    auto f = repeat->Push(live.scans[i].features);
+    REQUIRE_MESSAGE(f.ok(), f.error().message);
+    const Localization& l = f->localization;
+    CAPTURE(i);
+    MESSAGE(std::string(LocalizationStatusName(l.status)), " vertex ", l.vertex, " chi2 ",
+            l.prior_chi2);
+    if (!l.localized()) {
+      if (localized_once) ++lost;
+      continue;
+    }
+    localized_once = true;
+    if (lost > 0) recovered = true;
+    const SE3 truth = TrueT_rm(t, live.scans[i].T_r_yard, l.vertex);
+    if (internal::TranslationError(l.T_rm.T, truth) > 0.05) ++wrong_localized;
+  }
+  CHECK(lost > 0);  // the wrong edge is felt
+  CHECK(recovered);
+  CHECK(wrong_localized == 0);
+}
+
 TEST_CASE("after scans stop for 1.6 s the odometry restarts and the repeat finds the map again") {
   const Taught t = TeachLidarMap();
   const auto live = LidarYardDrive(34, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
