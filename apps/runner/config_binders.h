@@ -129,6 +129,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   v("ambiguity_margin", c.ambiguity_margin);
   v("search_score_gate_m", c.search_score_gate_m);
   v("search_min_matched_fraction", c.search_min_matched_fraction);
+  v("min_tracking_score", c.min_tracking_score);
   v("search_resolution_m", c.search_resolution_m);
   v("prior_from_scan_alone", c.prior_from_scan_alone);
   v("prior_search_window", c.prior.search_window);

@@ -87,6 +87,13 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   // were "localized" without this test. Within 0.5 m the two overlap (0.56 after the silence,
   // 0.54 on the far drive).
   c.search_min_matched_fraction = 0.87;
+  // Tracking needs a share of its points within the same 0.5 m: the 2 m gates are met almost
+  // anywhere near the map. On 1 km with the far scene, a map taught on a drive whose odometry
+  // lost a turn gave a prior as wrong as its edges, and tracking followed it 4-15 m and 8 deg
+  // off: 0.14-0.25 of the points within 0.5 m (63-80 % within 2 m); right poses there 0.51-0.78,
+  // and in the 3000 m snowstorm repeat (winter, moved cars) 0.42-0.78 (1st percentile 0.44).
+  // Halfway between the wrong poses' largest and the right ones' least.
+  c.min_tracking_score = 0.33;
   // The first localization of the 1 km snowstorm repeat from 3000 m (radar-to-lidar) landed
   // 0.89 m behind the truth with ICP's along-track 1-sigma 0.17 m (5 sigma), and its first
   // radar-to-radar one 0.28 m behind at 0.05 m: the search vouches for its result to the
@@ -110,6 +117,7 @@ LocalizationConfig LocalizationConfig::RadarToLidar() {
   c.min_matched_fraction = 0.2;  // the radar sees past and beyond what the lidar mapped
   c.search_max_weakest_sigma_m = 0.3;  // 1.5 x its 0.20 m on the 150 m repeat
   c.search_score_gate_m = 0.0;  // its matched fraction (within the 1 m planar gate)
+  c.min_tracking_score = 0.0;   // not measured for radar-to-lidar
   // The true poses of the demo's 300 m repeat match 0.36-0.54 (5th percentile 0.40, median
   // 0.54; its first search 0.52); a drive 3 km away on other streets matched 0.33-0.39 and 17
   // of its 20 scans were "localized" without this test. A search waits for a scan above
@@ -148,6 +156,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
     return Error{"localization.search_score_gate_m must be >= 0 (0: the ICP's matched fraction)"};
   if (!(c.search_min_matched_fraction >= 0.0 && c.search_min_matched_fraction <= 1.0))
     return Error{"localization.search_min_matched_fraction must lie in [0, 1]"};
+  if (!(c.min_tracking_score >= 0.0 && c.min_tracking_score <= 1.0))
+    return Error{"localization.min_tracking_score must lie in [0, 1]"};
   if (!(c.search_resolution_m >= 0.0) || !std::isfinite(c.search_resolution_m))
     return Error{"localization.search_resolution_m must be finite and >= 0 (0: ICP's covariance "
                  "alone)"};
@@ -548,6 +558,17 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
                  " % of the points matched, the acceptance test asks " +
                  std::to_string(static_cast<int>(100 * lc.min_matched_fraction + 0.5)) + " %";
     return out;
+  }
+  if (!search && lc.min_tracking_score > 0.0) {
+    out.search_score = SearchScore(*solved, target);
+    if (out.search_score < lc.min_tracking_score) {
+      out.status = LocalizationStatus::kTooFewMatches;
+      out.reason = fmt::format("{:.0f} % of the points lie within {:.1f} m of the map; tracking "
+                               "needs {:.0f} %",
+                               100 * out.search_score, lc.search_score_gate_m,
+                               100 * lc.min_tracking_score);
+      return out;
+    }
   }
   if (search && solved->matched_fraction < lc.search_min_matched_fraction) {
     out.status = LocalizationStatus::kTooFewMatches;

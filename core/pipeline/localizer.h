@@ -101,6 +101,9 @@ struct LocalizationConfig {
   double search_score_gate_m = 0.0;
   // The matched fraction a search result needs, beyond min_matched_fraction (0: no more).
   double search_min_matched_fraction = 0.0;
+  // The score (search_score_gate_m; 0 there: the matched fraction) a tracked result needs
+  // (0: none).
+  double min_tracking_score = 0.0;
   // A search result is known only to the distance below which the search cannot tell two
   // poses apart (its starts are compared only beyond ambiguity_distance_m): this 1-sigma is
   // added, each horizontal direction, to its covariance (0: ICP's alone). ICP's own covariance
@@ -182,8 +185,8 @@ struct Localization {
   // Search: the best matched fraction among the starts that converged more than
   // ambiguity_distance_m from the result (NaN if none did), and how far that one lay.
   double rival_matched_fraction = std::numeric_limits<double>::quiet_NaN();
-  // Search: this result's score in the same terms (LocalizationConfig::search_score_gate_m);
-  // NaN when not searched.
+  // This result's score in the same terms (LocalizationConfig::search_score_gate_m); tracking
+  // computes it only where min_tracking_score asks for it, NaN otherwise.
   double search_score = std::numeric_limits<double>::quiet_NaN();
   double rival_distance_m = std::numeric_limits<double>::quiet_NaN();
 

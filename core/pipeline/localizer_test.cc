@@ -3,6 +3,8 @@
 #include <doctest/doctest.h>
 
 #include <cmath>
+#include <limits>
+#include <string>
 
 #include "core/cloud/voxel_subsample.h"
 #include "core/pipeline/internal/yard_drive.h"
@@ -66,6 +68,36 @@ TEST_CASE("the localizer registers a live scan to the vertex from a prior 0.3 m 
   CHECK(l.matched_fraction > 0.5);
   // The Hessian's covariance is far tighter than the prior's.
   CHECK(l.T_rm.covariance(0, 0) < 0.01 * 0.25);
+}
+
+TEST_CASE("tracking needs its share of points near the map (min_tracking_score)") {
+  // A tight prior 1.4 m and 0.1 rad off holds the result there: within 2 m gates many points
+  // still pair with something, but fewer lie within 0.5 m of the map (here the ground's still
+  // do: the yard's figures, not the radar's, set the gate of this test).
+  const OneVertexMap m = MakeMap();
+  LocalizationConfig config = LocalizationConfig::LidarToLidar();
+  config.icp.gates = {2.0, 2.0};
+  config.search_score_gate_m = 0.5;
+  config.min_tracking_score = 0.75;
+  config.max_prior_chi2 = std::numeric_limits<double>::infinity();
+  auto localizer = Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(localizer.ok());
+  const cloud::PointCloud scan = RobotFrameScan(m.drive, m.drive.T_robot_sensor);
+  const SE3 T_r_yard =
+      SE3(geometry::SO3::RotZ(0.12), Eigen::Vector3d(-11.5, -2.8, 0.0)).Inverse();
+  const SE3 truth = T_r_yard * m.drive.scans[0].T_r_yard.Inverse();
+  const Localization right = localizer->Localize(scan, 0, Prior(truth, 0.5, 0.05), false, 0);
+  REQUIRE_MESSAGE(right.localized(), right.reason);
+  CHECK(right.search_score > 0.75);
+  const SE3 off = SE3::Exp((geometry::Vector6d() << 1.0, 1.0, 0.0, 0, 0, 0.1).finished()) * truth;
+  const Localization wrong = localizer->Localize(scan, 0, Prior(off, 0.001, 0.0001), false, 0);
+  CAPTURE(wrong.search_score);
+  REQUIRE(internal::TranslationError(wrong.T_rm.T, truth) > 1.0);  // held off by the prior
+  CHECK(wrong.status == LocalizationStatus::kTooFewMatches);
+  CHECK(wrong.search_score < 0.75);
+  CHECK(wrong.reason.find("tracking needs 75 %") != std::string::npos);
+  config.min_tracking_score = 1.5;
+  CHECK_FALSE(Localizer::Create(config, m.map, {"lidar", m.drive.T_robot_sensor}).ok());
 }
 
 TEST_CASE("iterating on one point per voxel, the localizer reports on every point") {
