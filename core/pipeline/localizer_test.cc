@@ -72,8 +72,8 @@ TEST_CASE("the localizer registers a live scan to the vertex from a prior 0.3 m 
 
 TEST_CASE("tracking needs its share of points near the map (min_tracking_score)") {
   // A tight prior 1.4 m and 0.1 rad off holds the result there: within 2 m gates many points
-  // still pair with something, but fewer lie within 0.5 m of the map (here the ground's still
-  // do: the yard's figures, not the radar's, set the gate of this test).
+  // still pair with something, but fewer lie within 0.5 m of the map. (The yard's ground stays
+  // within 0.5 m wherever the pose is, so this test's gate is the yard's, not the radar's.)
   const OneVertexMap m = MakeMap();
   LocalizationConfig config = LocalizationConfig::LidarToLidar();
   config.icp.gates = {2.0, 2.0};
@@ -90,9 +90,16 @@ TEST_CASE("tracking needs its share of points near the map (min_tracking_score)"
   REQUIRE_MESSAGE(right.localized(), right.reason);
   CHECK(right.search_score > 0.75);
   const SE3 off = SE3::Exp((geometry::Vector6d() << 1.0, 1.0, 0.0, 0, 0, 0.1).finished()) * truth;
+  // Without the gate the same prior is "localized" more than a metre from the truth.
+  LocalizationConfig ungated = config;
+  ungated.min_tracking_score = 0.0;
+  auto plain = Localizer::Create(ungated, m.map, {"lidar", m.drive.T_robot_sensor});
+  REQUIRE(plain.ok());
+  const Localization held = plain->Localize(scan, 0, Prior(off, 0.001, 0.0001), false, 0);
+  REQUIRE_MESSAGE(held.localized(), held.reason);
+  REQUIRE(internal::TranslationError(held.T_rm.T, truth) > 1.0);
   const Localization wrong = localizer->Localize(scan, 0, Prior(off, 0.001, 0.0001), false, 0);
   CAPTURE(wrong.search_score);
-  REQUIRE(internal::TranslationError(wrong.T_rm.T, truth) > 1.0);  // held off by the prior
   CHECK(wrong.status == LocalizationStatus::kTooFewMatches);
   CHECK(wrong.search_score < 0.75);
   CHECK(wrong.reason.find("tracking needs 75 %") != std::string::npos);
