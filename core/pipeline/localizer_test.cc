@@ -263,5 +263,64 @@ TEST_CASE("a search result carries the search's resolution; the next prior the s
   CHECK_FALSE(Localizer::Create(config, m.map, live).ok());
 }
 
+// A radar street seen from above: facades at y = +-12 m (nothing along the road to pin x but
+// four poles) and a row of parked cars each side; `car_shift_m` moves every car along the road,
+// as a month between two drives moves them.
+cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
+  cloud::PointCloud c;
+  uint32_t state = seed;
+  const auto jitter = [&state] {  // +-0.05 m, deterministic
+    state = state * 1664525u + 1013904223u;
+    return 0.1 * (static_cast<double>(state >> 8) / 16777216.0 - 0.5);
+  };
+  const auto add = [&](double x, double y) {
+    cloud::CloudPoint p;
+    p.position = Eigen::Vector3f(static_cast<float>(x + jitter()), static_cast<float>(y + jitter()), 0.f);
+    c.points.push_back(p);
+  };
+  for (double x = -40.0; x <= 40.0; x += 0.5) {
+    add(x, 12.0);
+    add(x, -12.0);
+  }
+  for (const auto& [px, py] : {std::pair{-25.0, 9.0}, {-5.0, -9.0}, {15.0, 9.0}, {32.0, -9.0}})
+    for (int k = 0; k < 6; ++k) add(px + 0.1 * std::cos(k), py + 0.1 * std::sin(k));
+  for (double x0 = -34.0; x0 < 30.0; x0 += 7.0)
+    for (const double side : {7.5, -7.5}) {
+      const double x = x0 + car_shift_m + (side > 0 ? 0.0 : 2.0);
+      for (double u = 0.0; u <= 4.5; u += 0.3) add(x + u, side - std::copysign(0.9, side));
+      for (double v = -0.9; v <= 0.9; v += 0.3) {
+        add(x, side + v);
+        add(x + 4.5, side + v);
+      }
+    }
+  return c;
+}
+
+TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pose along the road") {
+  map::PoseGraph street;
+  const map::MapSensor radar{"radar", SE3()};
+  street.SetSensor(radar);
+  street.AddVertex(map::kTeachRun, 0, ParkedStreet(0.0, 1));
+  const cloud::PointCloud live = ParkedStreet(1.2, 2);  // the robot at the vertex
+  // Localized from the truth with a loose prior, as tracking is once the prior has drifted.
+  const auto along_road_error = [&](const estimation::RobustLoss& loss) {
+    LocalizationConfig config = LocalizationConfig::RadarToRadar();
+    config.icp.loss = loss;
+    config.min_tracking_score = 0.0;
+    auto localizer = Localizer::Create(config, street, radar);
+    REQUIRE(localizer.ok());
+    const Localization l = localizer->Localize(live, 0, Prior(SE3(), 1.0, 0.05), false, 0);
+    REQUIRE_MESSAGE(l.localized(), l.reason);
+    return std::abs(l.T_rm.T.Translation().x());
+  };
+  const double cauchy_m = along_road_error(estimation::RobustLoss::Cauchy(0.5));
+  const double gm_m = along_road_error(LocalizationConfig::RadarToRadar().icp.loss);
+  CAPTURE(cauchy_m);
+  CAPTURE(gm_m);
+  CHECK(LocalizationConfig::RadarToRadar().icp.loss.kind == estimation::LossKind::kGemanMcClure);
+  CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is still half its largest
+  CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's is a tenth of it there
+}
+
 }  // namespace
 }  // namespace whiteout::pipeline
