@@ -70,13 +70,7 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   c.max_prior_chi2 = 16.27;
   c.icp.residual = estimation::IcpResidual::kPointToPoint;
   c.icp.planar_motion = true;
-  // Geman-McClure at the paper's radar scale (k = 0.5 m), not the odometry's Cauchy: a
-  // repeat a month after the teach sees parked cars moved by metres, whose targets pair with
-  // the map's cars 0.5-2 m away; Cauchy's pull there stays 0.5-0.8 of its largest, this one
-  // falls to 0.5 at 1 m and 0.1 at 2 m. 1 km from 3000 m, three repeat seeds: clear 0.0474 /
-  // 0.0786 -> 0.0425 / 0.0825 m lateral / longitudinal RMSE, snowstorm (cars moved) 0.0585 /
-  // 0.1209 -> 0.0459 / 0.1069, clear with the cars moved 0.0543 / 0.1044 -> 0.0471 / 0.0979.
-  c.icp.loss = estimation::RobustLoss::GemanMcClure(0.5);
+  c.icp.loss = estimation::RobustLoss::Cauchy(0.5);
   c.icp.gates = {2.0, 2.0};
   c.icp.initial_gates = {2.0, 2.0};
   c.icp.convergence = {0.001, 0.01, 5};  // as radar odometry: Cauchy steps shrink early
@@ -117,7 +111,6 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
 LocalizationConfig LocalizationConfig::RadarToLidar() {
   LocalizationConfig c = RadarToRadar();
   c.icp.residual = estimation::IcpResidual::kPointToPlane;
-  c.icp.loss = estimation::RobustLoss::Cauchy(0.5);  // radar-to-radar's loss not measured here
   c.icp.gates = {2.0, 1.0};
   c.icp.initial_gates = {2.0, 1.0};
   c.initial_gates = {5.0, 2.0};

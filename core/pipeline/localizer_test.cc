@@ -263,7 +263,8 @@ TEST_CASE("a search result carries the search's resolution; the next prior the s
   CHECK_FALSE(Localizer::Create(config, m.map, live).ok());
 }
 
-// A radar street seen from above: facades at y = +-12 m (nothing along the road to pin x but
+// A radar street seen from above (the default Cauchy loss against Geman-McClure, a
+// `localization: {loss: geman_mcclure}` choice; BENCHMARKS.md says why the default stays): facades at y = +-12 m (nothing along the road to pin x but
 // four poles) and a row of parked cars each side; `car_shift_m` moves every car along the road,
 // as a month between two drives moves them.
 cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
@@ -296,7 +297,7 @@ cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
   return c;
 }
 
-TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pose along the road") {
+TEST_CASE("radar-to-radar with a redescending loss: parked cars moved since the teach pull less") {
   map::PoseGraph street;
   const map::MapSensor radar{"radar", SE3()};
   street.SetSensor(radar);
@@ -314,10 +315,9 @@ TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pos
     return std::abs(l.T_rm.T.Translation().x());
   };
   const double cauchy_m = along_road_error(estimation::RobustLoss::Cauchy(0.5));
-  const double gm_m = along_road_error(LocalizationConfig::RadarToRadar().icp.loss);
+  const double gm_m = along_road_error(estimation::RobustLoss::GemanMcClure(0.5));
   CAPTURE(cauchy_m);
   CAPTURE(gm_m);
-  CHECK(LocalizationConfig::RadarToRadar().icp.loss.kind == estimation::LossKind::kGemanMcClure);
   CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is still half its largest
   CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's is a tenth of it there
 }
