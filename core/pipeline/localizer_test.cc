@@ -318,8 +318,8 @@ TEST_CASE("radar-to-radar with a redescending loss: parked cars moved since the 
   const double gm_m = along_road_error(estimation::RobustLoss::GemanMcClure(0.5));
   CAPTURE(cauchy_m);
   CAPTURE(gm_m);
-  CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is still half its largest
-  CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's is a tenth of it there
+  CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is 0.7 of its largest
+  CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's 0.16 of its own
 }
 
 }  // namespace
