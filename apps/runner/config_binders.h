@@ -108,6 +108,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   if (!ParseLossName(loss, &c.icp.loss.kind))
     v.Invalid("loss", "'" + loss + "' is not one of l2, huber, cauchy, geman_mcclure, truncated");
   v("loss_k", c.icp.loss.k);
+  v("loss_growth_rad", c.icp.loss_growth_rad);
   v("max_iterations", c.icp.max_iterations);
   v("map_voxel_size_m", c.map_voxel_size_m);
   v("source_voxel_m", c.source_voxel_m);

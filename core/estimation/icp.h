@@ -23,6 +23,9 @@ struct IcpConfig {
   AssociationGates gates{1.0, 0.3};
   double info_floor = 1e-5;
   double point_to_point_info = 1.0;
+  // The robust loss's scale grows with the source point's range R as sqrt(k^2 + (R s)^2),
+  // s this (rad): a radar target's error across the beam grows with range. 0: constant k.
+  double loss_growth_rad = 0.0;
   RobustLoss loss = RobustLoss::L2();
   bool planar_motion = false;
   Convergence convergence;

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <vector>
 
 #include "core/estimation/internal/synthetic_scene.h"
@@ -101,6 +102,38 @@ TEST_CASE("a tight pose prior holds the estimate; an empty target is an error") 
 
   cloud::VoxelHashMap empty;
   CHECK_FALSE(RunIcp(IcpConfig{}, s.source, empty, check).ok());
+}
+
+TEST_CASE("a loss scale growing with range keeps far points a constant scale drops") {
+  // Only a far wall (60 m ahead) pins x; a near wall along the road pins y. The start and the
+  // prior are 1 m off along x: the far wall's residuals are 1 m, four Geman-McClure scales.
+  cloud::VoxelHashMap map{cloud::VoxelHashMapConfig{1.0, 20, 0.0}};
+  std::vector<Eigen::Vector3d> source;
+  for (double t = -20.0; t <= 20.0; t += 0.25) {
+    for (const Eigen::Vector3d p : {Eigen::Vector3d(60.0, t, 0.0), Eigen::Vector3d(t, 5.0, 0.0)}) {
+      cloud::MapPoint mp;
+      mp.position = p.cast<float>();
+      map.Add(mp);
+      source.push_back(p);
+    }
+  }
+  const SE3 off(geometry::SO3(), Eigen::Vector3d(1.0, 0.0, 0.0));
+  Eigen::Matrix<double, 6, 6> cov = Eigen::Matrix<double, 6, 6>::Identity() * 0.09;  // 0.3 m
+  const PosePrior prior{off, cov};
+  IcpConfig cfg;
+  cfg.residual = IcpResidual::kPointToPoint;
+  cfg.planar_motion = true;
+  cfg.loss = RobustLoss::GemanMcClure(0.5);
+  cfg.gates = {2.0, 2.0};
+  const auto constant = RunIcp(cfg, source, map, off, &prior);
+  cfg.loss_growth_rad = 0.0133;  // at 60 m the scale is sqrt(0.5^2 + 0.8^2) = 0.94 m
+  const auto grown = RunIcp(cfg, source, map, off, &prior);
+  REQUIRE(constant.ok());
+  REQUIRE(grown.ok());
+  CAPTURE(constant->T_ts.Translation().x());
+  CAPTURE(grown->T_ts.Translation().x());
+  CHECK(std::abs(constant->T_ts.Translation().x()) > 0.8);  // held by the prior
+  CHECK(std::abs(grown->T_ts.Translation().x()) < 0.25);  // 0.95 and 0.15 m when written
 }
 
 }  // namespace

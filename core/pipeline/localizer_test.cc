@@ -263,8 +263,7 @@ TEST_CASE("a search result carries the search's resolution; the next prior the s
   CHECK_FALSE(Localizer::Create(config, m.map, live).ok());
 }
 
-// A radar street seen from above (the default Cauchy loss against Geman-McClure, a
-// `localization: {loss: geman_mcclure}` choice; BENCHMARKS.md says why the default stays): facades at y = +-12 m (nothing along the road to pin x but
+// A radar street seen from above: facades at y = +-12 m (nothing along the road to pin x but
 // four poles) and a row of parked cars each side; `car_shift_m` moves every car along the road,
 // as a month between two drives moves them.
 cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
@@ -297,16 +296,17 @@ cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
   return c;
 }
 
-TEST_CASE("radar-to-radar with a redescending loss: parked cars moved since the teach pull less") {
+TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pose along the road") {
   map::PoseGraph street;
   const map::MapSensor radar{"radar", SE3()};
   street.SetSensor(radar);
   street.AddVertex(map::kTeachRun, 0, ParkedStreet(0.0, 1));
   const cloud::PointCloud live = ParkedStreet(1.2, 2);  // the robot at the vertex
   // Localized from the truth with a loose prior, as tracking is once the prior has drifted.
-  const auto along_road_error = [&](const estimation::RobustLoss& loss) {
+  const auto along_road_error = [&](const estimation::RobustLoss& loss, double growth_rad) {
     LocalizationConfig config = LocalizationConfig::RadarToRadar();
     config.icp.loss = loss;
+    config.icp.loss_growth_rad = growth_rad;
     config.min_tracking_score = 0.0;
     auto localizer = Localizer::Create(config, street, radar);
     REQUIRE(localizer.ok());
@@ -314,12 +314,17 @@ TEST_CASE("radar-to-radar with a redescending loss: parked cars moved since the 
     REQUIRE_MESSAGE(l.localized(), l.reason);
     return std::abs(l.T_rm.T.Translation().x());
   };
-  const double cauchy_m = along_road_error(estimation::RobustLoss::Cauchy(0.5));
-  const double gm_m = along_road_error(estimation::RobustLoss::GemanMcClure(0.5));
+  const double cauchy_m = along_road_error(estimation::RobustLoss::Cauchy(0.5), 0.0);
+  const LocalizationConfig defaults = LocalizationConfig::RadarToRadar();
+  const double gm_m = along_road_error(defaults.icp.loss, defaults.icp.loss_growth_rad);
   CAPTURE(cauchy_m);
   CAPTURE(gm_m);
+  CHECK(defaults.icp.loss.kind == estimation::LossKind::kGemanMcClure);
   CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is 0.7 of its largest
   CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's 0.16 of its own
+  LocalizationConfig bad = defaults;
+  bad.icp.loss_growth_rad = -0.01;
+  CHECK_FALSE(Localizer::Create(bad, street, radar).ok());
 }
 
 }  // namespace
