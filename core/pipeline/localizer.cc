@@ -71,7 +71,7 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   c.icp.residual = estimation::IcpResidual::kPointToPoint;
   c.icp.planar_motion = true;
   // Geman-McClure at the paper's radar scale (k = 0.5 m) growing with range as the beam's
-  // spread (1.8 deg FWHM: sigma 0.0133 rad; k 0.94 m at 60 m), not the odometry's Cauchy: a
+  // spread (its 1.8 deg horizontal width / 2.355: 0.0133 rad; k 0.94 m at 60 m), not the odometry's Cauchy: a
   // repeat a month after its teach sees parked cars moved by metres, whose targets pair with
   // the map's cars 0.5-2 m away, where Cauchy's pull stays 0.5-0.8 of its largest; a constant
   // scale also dropped the far targets (residuals 0.5-2 m across the beam at 40-95 m) that pin
