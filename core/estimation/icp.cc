@@ -68,15 +68,12 @@ Result<IcpResult> RunIcp(const IcpConfig& config, std::span<const Eigen::Vector3
             } else {
               W = config.point_to_point_info * Eigen::Matrix3d::Identity();
             }
-            double weight;
+            RobustLoss loss = config.loss;
             if (config.loss_growth_rad > 0.0) {
               const double spread = source[j].head<2>().norm() * config.loss_growth_rad;
-              RobustLoss grown = config.loss;
-              grown.k = std::sqrt(grown.k * grown.k + spread * spread);
-              weight = grown.Weight(std::sqrt(e.dot(W * e)));
-            } else {
-              weight = config.loss.Weight(std::sqrt(e.dot(W * e)));
+              loss.k = std::sqrt(loss.k * loss.k + spread * spread);
             }
+            const double weight = loss.Weight(std::sqrt(e.dot(W * e)));
             if (weight <= 0.0) continue;
             // e = p_t - Exp(d) T q  =>  de/dd = -[I, -(Tq)^].
             Eigen::Matrix<double, 3, 6> J;

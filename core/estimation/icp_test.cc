@@ -133,7 +133,7 @@ TEST_CASE("a loss scale growing with range keeps far points a constant scale dro
   CAPTURE(constant->T_ts.Translation().x());
   CAPTURE(grown->T_ts.Translation().x());
   CHECK(std::abs(constant->T_ts.Translation().x()) > 0.8);  // held by the prior
-  CHECK(std::abs(grown->T_ts.Translation().x()) < 0.25);  // 0.95 and 0.15 m when written
+  CHECK(std::abs(grown->T_ts.Translation().x()) < 0.25);    // 0.95 and 0.15 m when written
 }
 
 }  // namespace

@@ -71,19 +71,19 @@ LocalizationConfig LocalizationConfig::RadarToRadar() {
   c.icp.residual = estimation::IcpResidual::kPointToPoint;
   c.icp.planar_motion = true;
   // Geman-McClure at the paper's radar scale (k = 0.5 m) growing with range as the beam's
-  // spread (its 1.8 deg horizontal width / 2.355: 0.0133 rad; k 0.94 m at 60 m), not the odometry's Cauchy: a
-  // repeat a month after its teach sees parked cars moved by metres, whose targets pair with
-  // the map's cars 0.5-2 m away, where Cauchy's pull stays 0.5-0.8 of its largest; a constant
-  // scale also dropped the far targets (residuals 0.5-2 m across the beam at 40-95 m) that pin
-  // the pose along the road. Radar only, three repeat seeds, lateral / longitudinal RMSE m,
-  // Cauchy -> this: 1 km from 3000 m clear 0.0474 / 0.0786 -> 0.0433 / 0.0806, snowstorm
-  // 0.0585 / 0.1209 -> 0.0486 / 0.1023; the realism world's 1 km the same but for one stretch
-  // on a wrongly taught turn (BENCHMARKS.md).
+  // spread (its 1.8 deg horizontal width / 2.355: 0.0133 rad; k 0.94 m at 60 m), not the
+  // odometry's Cauchy: a repeat a month after its teach sees parked cars moved by metres,
+  // whose targets pair with the map's cars 0.5-2 m away, where Cauchy's pull stays 0.5-0.8 of
+  // its largest; a constant scale also dropped the far targets (residuals 0.5-2 m across the
+  // beam at 40-95 m) that pin the pose along the road. Radar only, three repeat seeds,
+  // lateral / longitudinal RMSE m, Cauchy -> this: 1 km from 3000 m clear 0.0474 / 0.0786 ->
+  // 0.0433 / 0.0806, snowstorm 0.0585 / 0.1209 -> 0.0486 / 0.1023; the realism world's 1 km
+  // the same but for one stretch on a wrongly taught turn (BENCHMARKS.md).
   c.icp.loss = estimation::RobustLoss::GemanMcClure(0.5);
   c.icp.loss_growth_rad = 0.0133;
   c.icp.gates = {2.0, 2.0};
   c.icp.initial_gates = {2.0, 2.0};
-  c.icp.convergence = {0.001, 0.01, 5};  // as radar odometry: Cauchy steps shrink early
+  c.icp.convergence = {0.001, 0.01, 5};  // as radar odometry: robust steps shrink early
   c.map_voxel_size_m = 2.0;
   c.initial_gates = {5.0, 5.0};
   // Within the 2 m gates nearly every radar target pairs with something wherever the search
@@ -190,7 +190,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
     return Error{"localization: max_weakest_sigma_m, max_prior_chi2, max_vertex_distance_m and "
                  "lost_after_s must be positive"};
   if (c.icp.max_iterations < 1) return Error{"localization.max_iterations must be >= 1"};
-  if (!(c.icp.loss.k > 0.0) || !(c.icp.loss_growth_rad >= 0.0) || !std::isfinite(c.icp.loss_growth_rad))
+  if (!(c.icp.loss.k > 0.0) || !(c.icp.loss_growth_rad >= 0.0) ||
+      !std::isfinite(c.icp.loss_growth_rad))
     return Error{"localization.loss_k must be positive and loss_growth_rad finite and >= 0"};
   return Ok{};
 }

@@ -275,7 +275,8 @@ cloud::PointCloud ParkedStreet(double car_shift_m, uint32_t seed) {
   };
   const auto add = [&](double x, double y) {
     cloud::CloudPoint p;
-    p.position = Eigen::Vector3f(static_cast<float>(x + jitter()), static_cast<float>(y + jitter()), 0.f);
+    p.position =
+        Eigen::Vector3f(static_cast<float>(x + jitter()), static_cast<float>(y + jitter()), 0.f);
     c.points.push_back(p);
   };
   for (double x = -40.0; x <= 40.0; x += 0.5) {
@@ -320,7 +321,7 @@ TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pos
   CAPTURE(cauchy_m);
   CAPTURE(gm_m);
   CHECK(defaults.icp.loss.kind == estimation::LossKind::kGemanMcClure);
-  CHECK(cauchy_m > 0.1);      // Cauchy's pull at 1.2 m is 0.7 of its largest
+  CHECK(cauchy_m > 0.1);         // Cauchy's pull at 1.2 m is 0.7 of its largest
   CHECK(gm_m < 0.3 * cauchy_m);  // Geman-McClure's 0.16 of its own
   LocalizationConfig bad = defaults;
   bad.icp.loss_growth_rad = -0.01;
