@@ -216,14 +216,24 @@ std::array<bool, 12> FreeDims(bool planar) {
   return free;
 }
 
-cloud::PointCloud Undistort(const cloud::PointCloud& scan, const SE3& T_rs,
-                            const WnoaInterpolator& trajectory, double beta, const SE3* T_out) {
-  cloud::PointCloud out;
-  out.stamp_us = scan.stamp_us;
-  out.points.resize(scan.points.size());
+// Into the reference frame k (`to_k`) and/or on through T_out (`to_out`), one pose
+// interpolation a point for both.
+void Undistort(const cloud::PointCloud& scan, const SE3& T_rs, const WnoaInterpolator& trajectory,
+               double beta, cloud::PointCloud* to_k, const SE3* T_out, cloud::PointCloud* to_out) {
+  for (cloud::PointCloud* out : {to_k, to_out}) {
+    if (out == nullptr) continue;
+    out->stamp_us = scan.stamp_us;
+    out->points.resize(scan.points.size());
+  }
   const Matrix6d Ad_sr = T_rs.Inverse().Adjoint();
   const Eigen::Matrix3d C_rs = T_rs.Rotation().Matrix();
   const double t0 = scan.StampSeconds();
+  const auto write = [](const cloud::CloudPoint& in, const SE3& T_xr, const Eigen::Vector3d& q_r,
+                        const Eigen::Vector3d& n_r, cloud::CloudPoint* p) {
+    *p = in;
+    p->position = (T_xr * q_r).cast<float>();
+    p->normal = (T_xr.Rotation().Matrix() * n_r).cast<float>();
+  };
   tbb::parallel_for(
       tbb::blocked_range<size_t>(0, scan.points.size(), kGrain),
       [&](const tbb::blocked_range<size_t>& range) {
@@ -233,15 +243,13 @@ cloud::PointCloud Undistort(const cloud::PointCloud& scan, const SE3& T_rs,
           Eigen::Vector3d q = in.position.cast<double>();
           if (beta != 0.0)
             q += ComputeDopplerCorrection(q, Ad_sr, trajectory.Velocity(t), beta).dq_s;
-          SE3 T_xr = trajectory.Pose(t).Inverse();
-          if (T_out) T_xr = (*T_out) * T_xr;
-          cloud::CloudPoint& p = out.points[j];
-          p = in;
-          p.position = (T_xr * (T_rs * q)).cast<float>();
-          p.normal = (T_xr.Rotation().Matrix() * (C_rs * in.normal.cast<double>())).cast<float>();
+          const SE3 T_kr = trajectory.Pose(t).Inverse();
+          const Eigen::Vector3d q_r = T_rs * q;
+          const Eigen::Vector3d n_r = C_rs * in.normal.cast<double>();
+          if (to_k) write(in, T_kr, q_r, n_r, &to_k->points[j]);
+          if (to_out) write(in, (*T_out) * T_kr, q_r, n_r, &to_out->points[j]);
         }
       });
-  return out;
 }
 
 }  // namespace
@@ -398,13 +406,26 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
 
 cloud::PointCloud UndistortToReference(const cloud::PointCloud& scan, const SE3& T_rs,
                                        const WnoaInterpolator& trajectory, double doppler_beta) {
-  return Undistort(scan, T_rs, trajectory, doppler_beta, nullptr);
+  cloud::PointCloud out;
+  Undistort(scan, T_rs, trajectory, doppler_beta, &out, nullptr, nullptr);
+  return out;
 }
 
 cloud::PointCloud UndistortToRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
                                         const WnoaInterpolator& trajectory, double doppler_beta) {
   const SE3 T_rk = trajectory.Pose(scan.StampSeconds());
-  return Undistort(scan, T_rs, trajectory, doppler_beta, &T_rk);
+  cloud::PointCloud out;
+  Undistort(scan, T_rs, trajectory, doppler_beta, nullptr, &T_rk, &out);
+  return out;
+}
+
+UndistortedScan UndistortToReferenceAndRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
+                                                  const WnoaInterpolator& trajectory,
+                                                  double doppler_beta) {
+  const SE3 T_rk = trajectory.Pose(scan.StampSeconds());
+  UndistortedScan out;
+  Undistort(scan, T_rs, trajectory, doppler_beta, &out.reference, &T_rk, &out.robot);
+  return out;
 }
 
 }  // namespace whiteout::estimation

@@ -159,5 +159,12 @@ cloud::PointCloud UndistortToReference(const cloud::PointCloud& scan, const SE3&
 cloud::PointCloud UndistortToRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
                                         const WnoaInterpolator& trajectory,
                                         double doppler_beta = 0.0);
+// Both at once, each point's pose interpolated once: the same values as the two calls.
+struct UndistortedScan {
+  cloud::PointCloud reference, robot;
+};
+UndistortedScan UndistortToReferenceAndRobotFrame(const cloud::PointCloud& scan, const SE3& T_rs,
+                                                  const WnoaInterpolator& trajectory,
+                                                  double doppler_beta = 0.0);
 
 }  // namespace whiteout::estimation

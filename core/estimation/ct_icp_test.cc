@@ -161,6 +161,22 @@ TEST_CASE("undistorting with the solved trajectory puts the sweep on the map") {
   const SE3 T_kr = c.truth.T_rk.Inverse();
   CHECK((T_kr * in_r.points[5].position.cast<double>() - in_k.points[5].position.cast<double>())
             .norm() < 1e-4);
+  // Both in one pass: the same floats as the two calls, with and without the Doppler term.
+  for (const double beta : {0.0, 0.049}) {
+    const UndistortedScan both = UndistortToReferenceAndRobotFrame(c.scan, c.T_rs, truth, beta);
+    const cloud::PointCloud k = UndistortToReference(c.scan, c.T_rs, truth, beta);
+    const cloud::PointCloud r = UndistortToRobotFrame(c.scan, c.T_rs, truth, beta);
+    REQUIRE(both.reference.size() == k.size());
+    REQUIRE(both.robot.size() == r.size());
+    CHECK(both.reference.stamp_us == c.scan.stamp_us);
+    bool same = true;
+    for (size_t j = 0; j < k.size(); ++j)
+      same = same && both.reference.points[j].position == k.points[j].position &&
+             both.reference.points[j].normal == k.points[j].normal &&
+             both.robot.points[j].position == r.points[j].position &&
+             both.robot.points[j].normal == r.points[j].normal;
+    CHECK(same);
+  }
 }
 
 TEST_CASE("CT-ICP rejects bad problems with a message") {

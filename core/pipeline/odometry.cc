@@ -202,12 +202,17 @@ Result<OdometryOutput> Odometry::Push(cloud::PointCloud scan) {
   estimate.twist = estimation::RobotTwistFromVarpi(current.w);
   t0 = std::chrono::steady_clock::now();
   const estimation::WnoaInterpolator trajectory(previous, current);
-  out.scan_r = estimation::UndistortToRobotFrame(scan, T_rs_, trajectory, doppler_beta_);
   const SE3 T_last_current = last_inserted_.T_rk * current.T_rk.Inverse();
   if (T_last_current.Translation().norm() >= config_.map.min_insert_distance_m ||
       T_last_current.Rotation().Log().norm() * kRadToDeg >= config_.map.min_insert_rotation_deg) {
-    AddToMap(estimation::UndistortToReference(scan, T_rs_, trajectory, doppler_beta_), &map_);
+    // One pose interpolation a point for the map and the output (two passes: lidar +3 ms).
+    estimation::UndistortedScan both =
+        estimation::UndistortToReferenceAndRobotFrame(scan, T_rs_, trajectory, doppler_beta_);
+    AddToMap(both.reference, &map_);
+    out.scan_r = std::move(both.robot);
     last_inserted_ = current;
+  } else {
+    out.scan_r = estimation::UndistortToRobotFrame(scan, T_rs_, trajectory, doppler_beta_);
   }
   map_.RemoveFarPoints(current.T_rk.Inverse().Translation(), config_.map.max_distance_m);
   timings_.map_s += Seconds(t0);
