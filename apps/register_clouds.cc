@@ -66,6 +66,7 @@ Result<RegisterOutput> RegisterCloudFiles(const RegisterOptions& o) {
   rc.loss = o.loss;
   rc.max_iterations_per_level = o.max_iterations;
   rc.num_threads = o.num_threads;
+  rc.coarse_source_stride = o.coarse_source_stride;
   auto r = estimation::RegisterScans(rc, *fs, *ft, shift.Inverse() * o.T_ts_init * shift);
   if (!r.ok()) return r.error();
   out.register_ms = MsSince(t0);

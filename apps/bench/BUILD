@@ -45,6 +45,7 @@ cc_binary(
     deps = [
         "//apps:register_clouds",
         "//core/base:data_root",
+        "//core/base:frame_memory",
         "//core/estimation:synthetic_scene",
         "//sensors/formats:cloud_file",
         "//sensors/radiate:radiate_folder",

@@ -35,6 +35,7 @@
 
 #include "apps/register_clouds.h"
 #include "core/base/data_root.h"
+#include "core/base/frame_memory.h"
 #include "core/estimation/internal/synthetic_scene.h"
 #include "sensors/formats/cloud_file.h"
 #include "sensors/radiate/radiate_lidar_csv.h"
@@ -234,6 +235,8 @@ std::vector<PairFiles> SimulatedPairs(const fs::path& dir) {
 int main(int argc, char** argv) {
   // One thread each: Open3D and PCL parallelize with OpenMP, read at its first use.
   setenv("OMP_NUM_THREADS", "1", 1);
+  // As `whiteout register` does at its start (each run frees and allocates megabytes).
+  base::KeepFreedMemoryForReuse();
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
   const fs::path data = BenchDataRoot(argc, argv);
   const fs::path dir = fs::temp_directory_path() / "whiteout-register-bench";

@@ -52,6 +52,7 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
     if (!(d > 0.0)) return Error{"registration: pairing distances must be > 0"};
   if (config.max_iterations_per_level < 1)
     return Error{"registration: max_iterations_per_level must be >= 1"};
+  if (config.coarse_source_stride < 1) return Error{"registration: coarse_source_stride must be >= 1"};
   const bool gicp = config.cost == RegistrationCost::kPlaneToPlane;
   const double eps = config.plane_epsilon;
 
@@ -77,6 +78,9 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
   for (size_t level = 0; level < config.max_pairing_dist_m.size(); ++level) {
     const double dist = config.max_pairing_dist_m[level];
     const float max_pair = static_cast<float>(dist);
+    const bool last_level = level + 1 == config.max_pairing_dist_m.size();
+    const size_t stride = last_level ? 1 : size_t(config.coarse_source_stride);
+    const size_t used = (src.size() + stride - 1) / stride;
     result.converged = false;
     for (int iter = 0; iter < config.max_iterations_per_level; ++iter) {
       const Eigen::Matrix3d R = T.Rotation().Matrix();
@@ -85,9 +89,10 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
       arena.execute([&] {
         // Fixed chunks in a fixed tree: the same answer whatever the thread count.
         acc = tbb::parallel_deterministic_reduce(
-            tbb::blocked_range<size_t>(0, src.size(), 1024), Accumulator{},
+            tbb::blocked_range<size_t>(0, used, 1024), Accumulator{},
             [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
-              for (size_t j = range.begin(); j != range.end(); ++j) {
+              for (size_t jj = range.begin(); jj != range.end(); ++jj) {
+                const size_t j = jj * stride;
                 const Eigen::Vector3d p = R * src[j] + t;
                 const auto nn = map.Nearest(p.cast<float>(), max_pair);
                 if (nn.point == nullptr) continue;
@@ -137,9 +142,10 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
             [](Accumulator a, const Accumulator& b) { return a += b; });
       });
       result.num_matched = acc.matched;
+      result.num_searches += used;
       if (acc.matched < config.min_matched_points)
         return Error{"registration: only " + std::to_string(acc.matched) + " of " +
-                     std::to_string(src.size()) + " source points lie within " +
+                     std::to_string(used) + " source points lie within " +
                      std::to_string(dist) + " m of the target (need " +
                      std::to_string(config.min_matched_points) +
                      "); is the initial transform close enough?"};

@@ -34,6 +34,9 @@ struct ScanRegistrationConfig {
   // GICP: the covariance of a point across its surface is 1, along its normal this.
   // 1e-3 is Segal et al.'s value.
   double plane_epsilon = 1e-3;
+  // Levels before the last pair every this-th source point only: they bring the pose
+  // within the last level's pairing distance, which then uses every point. >= 1.
+  int coarse_source_stride = 1;
   int num_threads = 1;
   size_t min_matched_points = 10;
 };
@@ -41,6 +44,7 @@ struct ScanRegistrationConfig {
 struct ScanRegistrationResult {
   geometry::SE3 T_ts;  // maps source points into the target frame
   int iterations = 0;  // over all levels
+  size_t num_searches = 0;  // nearest-neighbour searches, over all levels
   bool converged = false;  // at the last level
   size_t num_source = 0;
   size_t num_matched = 0;  // last iteration

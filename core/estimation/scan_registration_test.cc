@@ -69,6 +69,33 @@ TEST_CASE("the same answer with one thread and with four") {
   CHECK(one->T_ts.Matrix() == four->T_ts.Matrix());
 }
 
+TEST_CASE("coarse levels on a third of the source end where all of it does, in fewer pair searches") {
+  const Pair p = MakePair();
+  for (const auto cost : {RegistrationCost::kPointToPlane, RegistrationCost::kPlaneToPlane}) {
+    CAPTURE(static_cast<int>(cost));
+    ScanRegistrationConfig cfg;
+    cfg.cost = cost;
+    cfg.max_pairing_dist_m = {1.0, 0.5, 0.25};
+    const auto all = RegisterScans(cfg, p.source, p.target, p.init);
+    cfg.coarse_source_stride = 3;
+    const auto third = RegisterScans(cfg, p.source, p.target, p.init);
+    REQUIRE(all.ok());
+    REQUIRE(third.ok());
+    CHECK(third->converged);
+    // The last level pairs every point: the same count as without the stride.
+    CHECK(third->num_matched == all->num_matched);
+    CHECK(TransErr(third->T_ts, all->T_ts) < 1e-4);
+    CHECK(RotErr(third->T_ts, all->T_ts) < 1e-5);
+    CHECK(TransErr(third->T_ts, p.T_ts) < 0.01);
+    CAPTURE(all->num_searches);
+    CAPTURE(third->num_searches);
+    CHECK(double(third->num_searches) < 0.7 * double(all->num_searches));
+  }
+  ScanRegistrationConfig bad;
+  bad.coarse_source_stride = 0;
+  CHECK_FALSE(RegisterScans(bad, p.source, p.target, p.init).ok());
+}
+
 TEST_CASE("the robust loss rejects points off the target's surfaces") {
   Pair p = MakePair();
   // A fifth of the source moved 0.25 m along its normal, all one way (a parked car that
