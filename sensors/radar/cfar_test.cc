@@ -27,6 +27,77 @@ std::vector<RangePeak> Detect(const std::vector<uint8_t>& p, const RadarDetectCo
   return peaks;
 }
 
+// The detector's definition, one cell at a time with the windows summed directly: the
+// statistic over the training cells each side inside the profile (a side with none drops
+// out), the test p > a Z + 255 b, runs collapsed to their centroids.
+std::vector<RangePeak> ReferencePeaks(const std::vector<uint8_t>& p, const RadarDetectConfig& c, int first,
+                                      int last) {
+  const int n = int(p.size()), w = c.TrainingBinsPerSide(), g = std::max(c.guard_bins, 0);
+  std::vector<RangePeak> peaks;
+  double sum = 0;
+  int count = 0, top = 0;
+  auto close = [&] {
+    if (count > 0) peaks.push_back(RangePeak{sum / count, float(top) / 255.0f});
+    sum = 0;
+    count = top = 0;
+  };
+  for (int j = std::max(first, 0); j <= std::min(last, n - 1); ++j) {
+    int left = 0, right = 0, nl = 0, nr = 0;
+    for (int k = j - g - w; k < j - g; ++k)
+      if (k >= 0) left += p[k], ++nl;
+    for (int k = j + g + 1; k < j + g + w + 1; ++k)
+      if (k < n) right += p[k], ++nr;
+    bool hit = false;
+    if (nl + nr > 0) {
+      float stat;
+      if (nl == w && nr == w) {
+        stat = c.statistic == CfarStatistic::kGreatestOf ? float(std::max(left, right)) * (1.0f / float(w))
+                                                         : float(left + right) * (0.5f * (1.0f / float(w)));
+      } else if (c.statistic == CfarStatistic::kGreatestOf) {
+        stat = std::max(nl > 0 ? float(left) / nl : 0.0f, nr > 0 ? float(right) / nr : 0.0f);
+      } else {
+        stat = float(left + right) / float(nl + nr);
+      }
+      hit = float(p[j]) > float(c.a) * stat + float(c.b * 255.0);
+    }
+    if (hit) {
+      sum += j;
+      ++count;
+      top = std::max(top, int(p[j]));
+    } else {
+      close();
+    }
+  }
+  close();
+  return peaks;
+}
+
+TEST_CASE("the detector finds exactly the reference's peaks, on profiles of every length and window") {
+  std::mt19937 rng(17);
+  std::uniform_int_distribution<int> target(0, 255);
+  for (int trial = 0; trial < 400; ++trial) {
+    const int n = 1 + trial * 7 % 900;
+    std::vector<uint8_t> p = NoiseProfile(n, 60, 12, rng);
+    for (int k = 0; k < n / 20 + 1; ++k) p[rng() % n] = uint8_t(target(rng));  // targets, runs
+    RadarDetectConfig c;
+    c.statistic = trial % 2 ? CfarStatistic::kGreatestOf : CfarStatistic::kCellAveraging;
+    c.guard_bins = trial % 4;
+    c.window_bins = 2 * (1 + trial % 40) + 1;
+    c.a = 1.0 + 0.01 * (trial % 13);
+    c.b = 0.02 * (trial % 5);
+    const int first = trial % 3 ? 0 : int(rng() % n), last = trial % 5 ? n - 1 : int(rng() % n);
+    CAPTURE(trial);
+    CAPTURE(n);
+    const auto got = Detect(p, c, first, last);
+    const auto want = ReferencePeaks(p, c, first, last);
+    REQUIRE(got.size() == want.size());
+    for (size_t k = 0; k < got.size(); ++k) {
+      CHECK(got[k].bin == want[k].bin);
+      CHECK(got[k].power == want[k].power);
+    }
+  }
+}
+
 TEST_CASE("a point target above the noise floor is detected at its bin") {
   std::mt19937 rng(7);
   auto p = NoiseProfile(3360, 40, 4, rng);
