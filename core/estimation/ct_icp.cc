@@ -36,6 +36,7 @@ struct GroupContext {
   // Planar motion, only x, y, yaw and their rates wanted (Run solves those alone): the
   // other entries of H and b may be left out.
   bool planar_dims_only;
+  bool robust_cost;  // sum rho(r) (a log per point): not wanted by Run
   const AssociationGates& gates;
   const cloud::VoxelHashMap& map;
   const Eigen::Matrix3d& C_rs;
@@ -124,7 +125,7 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
           const double r = std::sqrt(e2);
           const double weight = c.config.loss.Weight(r);
           if (weight <= 0.0) continue;
-          acc->robust_cost += c.config.loss.Rho(r);
+          if (c.robust_cost) acc->robust_cost += c.config.loss.Rho(r);
           if constexpr (!kJacobians) {
             ++matched;
             continue;
@@ -173,7 +174,7 @@ void AccumulateGroups(const GroupContext& c, size_t u_begin, size_t u_end, Accum
       const double r = std::sqrt(e.dot(W * e));
       const double weight = c.config.loss.Weight(r);
       if (weight <= 0.0) continue;
-      acc->robust_cost += c.config.loss.Rho(r);
+      if (c.robust_cost) acc->robust_cost += c.config.loss.Rho(r);
       if constexpr (!kJacobians) {
         ++matched;
         continue;
@@ -369,10 +370,10 @@ CtIcpLinearization CtIcp::LinearizeMeasurements(const CtIcpProblem& pb,
                       }
                     });
 
-  GroupContext ctx{config_, config_.planar_motion && terms == Terms::kPlanarDims,
-                   g,     *pb.map, C_rs,         Ad_sr, config_.doppler_beta,
-                   p2plane, q_s_,  q_r_,    group_start_, T_kr_, dT_dx_,
-                   w_,      dw_dx_, static_cast<size_t>(std::max(1, stride))};
+  const bool run_solve = terms == Terms::kRunSolve;
+  GroupContext ctx{config_, config_.planar_motion && run_solve, !run_solve, g,     *pb.map,
+                   C_rs,    Ad_sr, config_.doppler_beta, p2plane, q_s_,  q_r_,
+                   group_start_, T_kr_, dT_dx_, w_, dw_dx_, static_cast<size_t>(std::max(1, stride))};
   // Deterministic: fixed chunks of 16 time groups summed in a fixed tree, so the result
   // does not depend on thread scheduling.
   const Accumulator acc = tbb::parallel_deterministic_reduce(
@@ -431,7 +432,7 @@ Result<CtIcpResult> CtIcp::Run(const CtIcpProblem& pb) {
     const AssociationGates& g =
         iter < config_.first_num_steps ? config_.initial_gates : config_.gates;
     const int stride = iter < config_.coarse_num_steps ? config_.coarse_stride : 1;
-    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g, stride, Terms::kPlanarDims);
+    const CtIcpLinearization lin = LinearizeMeasurements(pb, cur, g, stride, Terms::kRunSolve);
     result.num_matched = lin.num_matched;
     if (lin.num_matched < config_.min_matched_points)
       return Error{"CT-ICP: only " + std::to_string(lin.num_matched) + " of " + std::to_string(n) +

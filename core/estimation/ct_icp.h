@@ -118,7 +118,7 @@ struct CtIcpLinearization {
   // H = sum J^T w W J, b = sum J^T w W e: b is the gradient of robust_cost w.r.t. the
   // latest state's perturbation [d; dw] (associations held fixed).
   NormalEquations<12> measurements;
-  double robust_cost = 0.0;  // sum of rho(sqrt(e^T W e)) over matched points
+  double robust_cost = 0.0;  // sum of rho(sqrt(e^T W e)) over matched points (0 for kRunSolve)
   size_t num_matched = 0;
 };
 
@@ -128,10 +128,10 @@ class CtIcp {
   const CtIcpConfig& config() const { return config_; }
   // Buffers are reused across calls, so one CtIcp per thread.
   Result<CtIcpResult> Run(const CtIcpProblem& problem);
-  // What a linearization sums: everything; with planar motion, only the rows and columns of
-  // x, y, yaw and their rates where that saves work (all Run solves, so what it builds); or
-  // only the robust cost and the matched count.
-  enum class Terms { kAll, kPlanarDims, kCostOnly };
+  // What a linearization sums: everything; what Run solves from (with planar motion only
+  // the rows and columns of x, y, yaw and their rates where that saves work, and no robust
+  // cost, which Run does not read); or only the robust cost and the matched count.
+  enum class Terms { kAll, kRunSolve, kCostOnly };
   // What each iteration of Run builds, at `latest` (tests and diagnostics).
   Result<CtIcpLinearization> Linearize(const CtIcpProblem& problem, const TrajectoryState& latest,
                                        const AssociationGates& gates, Terms terms = Terms::kAll);

@@ -341,7 +341,7 @@ void CheckGradient(CtIcp* icp, const CtIcpProblem& pb, const TrajectoryState& at
   const Vector12d& grad = lin->measurements.b;
   CHECK((grad - num).norm() < 1e-4 * num.norm());
   // Run's planar terms: the same entries where the planar dims meet.
-  const auto planar = icp->Linearize(pb, at, gates, CtIcp::Terms::kPlanarDims);
+  const auto planar = icp->Linearize(pb, at, gates, CtIcp::Terms::kRunSolve);
   REQUIRE(planar.ok());
   const bool is_planar = icp->config().planar_motion;
   for (int r = 0; r < 12; ++r) {
@@ -353,7 +353,8 @@ void CheckGradient(CtIcp* icp, const CtIcpProblem& pb, const TrajectoryState& at
         CHECK(planar->measurements.H(r, c) ==
               doctest::Approx(lin->measurements.H(r, c)).epsilon(1e-12));
   }
-  CHECK(planar->robust_cost == lin->robust_cost);
+  CHECK(planar->num_matched == lin->num_matched);
+  CHECK(planar->robust_cost == 0.0);  // Run does not read it
   // Fit: the very cost and count, without the Jacobians.
   const auto fit = icp->Fit(pb, at, gates);
   REQUIRE(fit.ok());

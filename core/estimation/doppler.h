@@ -28,8 +28,10 @@ inline DopplerCorrection ComputeDopplerCorrection(const Eigen::Vector3d& q_s,
   const double range = q_s.norm();
   if (range < 1e-9) return out;
   const Eigen::Vector3d a = q_s / range;
-  const Eigen::Matrix<double, 3, 6> v_of_w = geometry::SE3::Odot(q_s) * Ad_sr;
-  out.ddq_dw = (beta * a) * (a.transpose() * v_of_w);
+  // a^T q^odot = [a^T, -a^T q^] = [a^T, 0] (a^T (q x v) = 0 for a along q): the radial
+  // velocity needs only the top three rows of Ad(T_sr).
+  const Eigen::Matrix<double, 1, 6> radial = a.transpose() * Ad_sr.topRows<3>();
+  out.ddq_dw = (beta * a) * radial;
   out.dq_s = out.ddq_dw * w;
   return out;
 }
