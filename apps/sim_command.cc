@@ -5,7 +5,8 @@
 //              [--lateral-offset-m X] [--no-motion-distortion] [--no-doppler]
 //              [--lidar alpha-prime|hdl32] [--radar cir304|cts350x]
 //              [--gt-error] [--calib-error] [--time-offset-ms MS] [--far-scene] [--mixed-pixels]
-//              [--traffic] [--beam-divergence] [--lidar-dropouts] [--foliage-echoes] [--realism]
+//              [--traffic] [--cross-streets] [--beam-divergence] [--lidar-dropouts]
+//              [--foliage-echoes] [--realism]
 //              [--threads N]
 // Writes one simulated Boreas sequence folder DIR/<boreas-YYYY-MM-DD-HH-MM>.
 #include <fmt/core.h>
@@ -102,10 +103,13 @@ int RunSimCommand(int argc, char** argv) {
       {"foliage-echoes", false, false, "lidar beams entering a tree crown are stopped by a leaf "
                                        "anywhere inside it (Beer-Lambert, leaf area index 2) "
                                        "instead of at its outline"},
+      {"cross-streets", false, false, "local cross streets every 180-460 m: gaps in the buildings "
+                                      "and trees, their pavement out to the scene's edge; with "
+                                      "--traffic, cars crossing at a two-way stop"},
       {"realism", false, false, "all realism effects on: --gt-error --calib-error --far-scene "
-                                "--mixed-pixels --traffic --beam-divergence --lidar-dropouts "
-                                "--foliage-echoes --time-offset-ms 1 (an explicit "
-                                "--time-offset-ms wins)"},
+                                "--mixed-pixels --traffic --cross-streets --beam-divergence "
+                                "--lidar-dropouts --foliage-echoes --time-offset-ms 1 (an "
+                                "explicit --time-offset-ms wins)"},
       {"threads", true, false, "frames rendered at once while others are written (default: one "
                                "per core); the output is the same bytes for any count"},
   };
@@ -177,6 +181,7 @@ int RunSimCommand(int argc, char** argv) {
   options.calibration_error = realism || args->Has("calib-error");
   options.far_scene = realism || args->Has("far-scene");
   options.traffic = realism || args->Has("traffic");
+  options.cross_streets = realism || args->Has("cross-streets");
   auto offset_ms = args->GetDouble("time-offset-ms", realism ? kRealismTimeOffsetMs : 0.0);
   if (!offset_ms) return fail(offset_ms.error().message, 2);
   if (std::abs(*offset_ms) > 1000)
@@ -237,6 +242,12 @@ int RunSimCommand(int argc, char** argv) {
              season);
   auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
   if (!seq) return fail(seq.error().message, 1);
+  if (options.cross_streets) {
+    std::string where;
+    for (double s : (*seq)->world().cross_street_s_m()) where += fmt::format(" {:.0f}", s);
+    fmt::print(stderr, "sim: {} cross streets, at{} m along the world's road\n",
+               (*seq)->world().cross_street_s_m().size(), where.empty() ? " none" : where);
+  }
   ProgressPrinter progress("sim");
   // Frames are rendered ahead on every core while the previous ones are written.
   const sim::ReadAheadSequence ahead(**seq, int(*threads));

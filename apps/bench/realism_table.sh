@@ -22,8 +22,8 @@ mkdir -p "$OUT"
 LOG="$OUT/realism_table.log"
 
 # Each effect and the sim options that turn it on (`--realism` is all of them).
-EFFECTS=(gt-error calib-error time-offset far-scene mixed-pixels traffic beam-divergence
-         lidar-dropouts foliage-echoes)
+EFFECTS=(gt-error calib-error time-offset far-scene mixed-pixels traffic cross-streets
+         beam-divergence lidar-dropouts foliage-echoes)
 effect_args() {
   case "$1" in
     time-offset) echo "--time-offset-ms 1" ;;

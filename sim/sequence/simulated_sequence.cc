@@ -63,6 +63,7 @@ Result<std::unique_ptr<SimulatedSequence>> SimulatedSequence::Create(
   wc.season = options.season;
   wc.change_seed = options.change_seed;
   if (options.traffic) wc.parked_car_seed = Mix(options.seed ^ 0x5041524bull);
+  wc.cross_streets = options.cross_streets;
   // The ground truth as written: the perturbed calibration composed with the perturbed
   // applanix trajectory (T_enu_applanix_est * T_applanix_lidar_est, as the real lidar
   // poses are made), evaluated on the true motion.

@@ -66,6 +66,10 @@ struct SimulationOptions {
   // parked cars are also drawn from `seed` (each drive its own).
   bool traffic = false;
   TrafficConfig traffic_config;
+  // Local cross streets at right angles every 180-460 m (WorldConfig::cross_streets): gaps
+  // in everything along the road, their pavement out to the scene's edge; with `traffic`,
+  // cars crossing there at a two-way stop.
+  bool cross_streets = false;
 };
 
 class SimulatedSequence final : public sensors::Sequence {

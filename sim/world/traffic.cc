@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "sim/world/internal/layout.h"
 #include "sim/world/materials.h"
@@ -12,7 +13,7 @@ namespace whiteout::sim {
 
 namespace {
 
-enum Stream : uint64_t { kStreamOncoming = 101, kStreamLane, kStreamWalkers, kStreamCyclists };
+enum Stream : uint64_t { kStreamOncoming = 101, kStreamLane, kStreamWalkers, kStreamCyclists, kStreamCross };
 
 // Lane centres across the road (internal/layout.h): the route drives the right lane's
 // centre; the oncoming lane lies between the centre line (1.81 m) and the left parking
@@ -62,6 +63,15 @@ double Headway(Rng& rng, double mean_s, double min_s) {
   return min_s + rng.Exponential(1.0 / std::max(0.1, mean_s - min_s));
 }
 
+// The ego's speed over the first (last) 2 s of its drive: how it is extrapolated beyond.
+double EgoEndSpeed(const std::vector<double>& t, const std::vector<double>& s, bool at_end) {
+  const size_t n = t.size();
+  size_t i = at_end ? n - 1 : 0, j = i;
+  while (at_end ? (j > 0 && t[i] - t[j] < 2.0) : (j + 1 < n && t[j] - t[i] < 2.0)) j += at_end ? -1 : 1;
+  const double dt = std::abs(t[i] - t[j]);
+  return dt > 0 ? std::abs(s[i] - s[j]) / dt : 0.0;
+}
+
 int CarPrototype(Rng& rng) {
   // Colours as the parked cars (35 % dark, 35 % mid, 30 % light); one in three an SUV.
   const double c = rng.Uniform();
@@ -101,9 +111,18 @@ Result<std::unique_ptr<Traffic>> Traffic::Generate(const World& world, const Tra
   if (!(c.speed_limit_mps > 0 && c.speed_limit_mps < 60)) return Error{"sim/traffic: speed_limit_mps must be in (0, 60)"};
   if (!(c.jam_spacing_m >= 5.5)) return Error{"sim/traffic: jam_spacing_m must be >= 5.5 (a car and a gap)"};
   if (!(c.pedestrians_per_h >= 0 && c.cyclists_per_h >= 0)) return Error{"sim/traffic: negative volume"};
+  if (!(c.cross_flow_veh_per_h >= 0 && c.cross_flow_veh_per_h <= 3600.0 / std::max(0.5, c.min_headway_s)))
+    return Error{"sim/traffic: cross_flow_veh_per_h must be in [0, 3600 / min_headway_s]"};
+  if (!(c.cross_speed_mps > 0 && c.cross_speed_mps < 40)) return Error{"sim/traffic: cross_speed_mps must be in (0, 40)"};
+  if (!(c.critical_headway_s > 0 && c.follow_up_headway_s > 0))
+    return Error{"sim/traffic: critical_headway_s and follow_up_headway_s must be > 0"};
+  if (!(c.start_accel_mps2 > 0 && c.stop_decel_mps2 > 0))
+    return Error{"sim/traffic: start_accel_mps2 and stop_decel_mps2 must be > 0"};
   std::unique_ptr<Traffic> traffic(new Traffic(world));
   Traffic& T = *traffic;
   T.t_begin_s_ = t_begin_s;  // free agents' s0_m are their positions at t_begin
+  T.config_ = c;
+  T.cross_length_m_ = world.cross_street_length_m();
   auto geometry = BuildTrafficGeometry(T.prototypes());
   if (!geometry) return geometry.error();
   T.geometry_ = std::move(*geometry);
@@ -183,38 +202,161 @@ Result<std::unique_ptr<Traffic>> Traffic::Generate(const World& world, const Tra
       }
     }
   }
+  T.GenerateCrossTraffic(seed, t_begin_s, t_end_s);
   return traffic;
+}
+
+void Traffic::GenerateCrossTraffic(uint64_t seed, double t_begin_s, double t_end_s) {
+  const std::vector<double>& cross = world_.cross_street_s_m();
+  const TrafficConfig& c = config_;
+  if (cross.empty() || c.cross_flow_veh_per_h <= 0) return;
+  const double U = cross_length_m_, v = c.cross_speed_mps;
+  const double brake_m = v * v / (2 * c.stop_decel_mps2);
+  const double mean_headway = 3600.0 / c.cross_flow_veh_per_h;
+  // Where a crossing car stands: behind the crosswalk (the road's sidewalk) and half a car.
+  const double line_u[2] = {internal::kCurbRightM + internal::kSidewalkWidthM + 0.5 + 2.3,
+                            internal::kCurbLeftM + internal::kSidewalkWidthM + 0.5 + 2.3};
+  const double lane_m = World::CrossPavementHalfWidthM() / 2;
+  const size_t road_agents = agents_.size();
+  for (size_t ci = 0; ci < cross.size(); ++ci) {
+    // When the road's cars (the ego, its lane's platoon, the oncoming lane) occupy the
+    // crossing: the cross street's pavement plus half a car length either side.
+    const double zone = World::CrossPavementHalfWidthM() + 2.5;
+    const double lo = cross[ci] - zone, hi = cross[ci] + zone;
+    std::vector<std::pair<double, double>> busy;
+    auto ego_lane = [&](double time_shift, double space_shift) {
+      busy.push_back({EgoTimeAt(lo - space_shift) - time_shift, EgoTimeAt(hi - space_shift) - time_shift});
+    };
+    ego_lane(0, 0);
+    for (size_t k = 0; k < road_agents; ++k) {
+      const Agent& a = agents_[k];
+      if (a.kind != AgentKind::kCar) continue;
+      if (a.follows_ego) {
+        ego_lane(a.time_shift_s, a.space_shift_m);
+      } else {
+        const double t_lo = t_begin_s_ + a.direction * (lo - a.s0_m) / a.speed_mps;
+        const double t_hi = t_begin_s_ + a.direction * (hi - a.s0_m) / a.speed_mps;
+        busy.push_back({std::min(t_lo, t_hi), std::max(t_lo, t_hi)});
+      }
+    }
+    std::sort(busy.begin(), busy.end());
+    // The earliest t' >= t with the crossing free over [t', t' + need].
+    auto clear_from = [&](double t, double need) {
+      for (const auto& [b0, b1] : busy) {
+        if (b1 < t) continue;
+        if (b0 > t + need) break;
+        t = b1;
+      }
+      return t;
+    };
+    for (int dir : {1, -1}) {
+      Rng rng(HashSeed({seed, kStreamCross, uint64_t(ci), uint64_t(dir + 1)}));
+      const double line = dir > 0 ? line_u[0] : line_u[1];
+      std::vector<double> departs;  // of the cars ahead on this approach
+      const double first = t_begin_s - 2 * U / v - 60.0;
+      for (double te = first + rng.Exponential(1.0 / mean_headway); te < t_end_s;
+           te += Headway(rng, mean_headway, c.min_headway_s)) {
+        Agent a{AgentKind::kCar, CarPrototype(rng), dir, dir * lane_m};
+        a.cross_street = int(ci);
+        a.speed_mps = v;
+        a.enter_t_s = te;
+        // Its place in the queue: the cars ahead still standing when it gets there.
+        int q = 0;
+        double arrive = 0;
+        for (int iter = 0; iter < 64; ++iter) {
+          const double x_stop = U - (line + q * c.jam_spacing_m);
+          arrive = te + (x_stop - brake_m) / v + v / c.stop_decel_mps2;
+          const int standing = int(std::count_if(departs.begin(), departs.end(), [&](double d) { return d > arrive; }));
+          if (standing <= q) break;
+          q = standing;
+        }
+        // A queue reaching back past where it could brake from its speed: it turns away.
+        if (U - (line + q * c.jam_spacing_m) < brake_m) continue;
+        a.stop_u_m = line + q * c.jam_spacing_m;
+        a.arrive_t_s = arrive;
+        const double reach_s = std::sqrt(2 * q * c.jam_spacing_m / c.start_accel_mps2);
+        double t = arrive + 2.0;  // a full stop
+        if (!departs.empty()) t = std::max(t, departs.back() + c.follow_up_headway_s);
+        a.depart_t_s = clear_from(t, c.critical_headway_s + reach_s);
+        departs.push_back(a.depart_t_s);
+        agents_.push_back(a);
+      }
+    }
+  }
+}
+
+std::pair<double, double> Traffic::CrossMotion(const Agent& a, double t_s) const {
+  const double v = a.speed_mps, acc = config_.start_accel_mps2, dec = config_.stop_decel_mps2;
+  const double x_stop = cross_length_m_ - a.stop_u_m;
+  if (t_s <= a.arrive_t_s) {
+    const double tau = a.arrive_t_s - t_s;  // until it stands
+    if (tau <= v / dec) return {x_stop - 0.5 * dec * tau * tau, dec * tau};
+    return {x_stop - v * v / (2 * dec) - v * (tau - v / dec), v};
+  }
+  if (t_s <= a.depart_t_s) return {x_stop, 0.0};
+  const double d = t_s - a.depart_t_s;
+  if (d <= v / acc) return {x_stop + 0.5 * acc * d * d, acc * d};
+  return {x_stop + v * v / (2 * acc) + v * (d - v / acc), v};
+}
+
+double Traffic::EgoTimeAt(double s_m) const {
+  const auto& t = ego_t_s_;
+  const auto& s = ego_s_m_;
+  if (s_m <= s.front()) {
+    const double v = EgoEndSpeed(t, s, false);
+    return v > 0 ? t.front() - (s.front() - s_m) / v : -std::numeric_limits<double>::infinity();
+  }
+  if (s_m > s.back()) {
+    const double v = EgoEndSpeed(t, s, true);
+    return v > 0 ? t.back() + (s_m - s.back()) / v : std::numeric_limits<double>::infinity();
+  }
+  const size_t k = size_t(std::lower_bound(s.begin(), s.end(), s_m) - s.begin());  // s[k] >= s_m
+  const double u = (s_m - s[k - 1]) / (s[k] - s[k - 1]);
+  return t[k - 1] + u * (t[k] - t[k - 1]);
 }
 
 double Traffic::EgoArcLength(double t_s) const {
   const auto& t = ego_t_s_;
   const auto& s = ego_s_m_;
   // Beyond the drive: on at the speed of its last (first) 2 s, never backwards.
-  auto end_speed = [&](bool at_end) {
-    const size_t n = t.size();
-    size_t i = at_end ? n - 1 : 0, j = i;
-    while (at_end ? (j > 0 && t[i] - t[j] < 2.0) : (j + 1 < n && t[j] - t[i] < 2.0)) j += at_end ? -1 : 1;
-    const double dt = std::abs(t[i] - t[j]);
-    return dt > 0 ? std::abs(s[i] - s[j]) / dt : 0.0;
-  };
-  if (t_s <= t.front()) return s.front() - end_speed(false) * (t.front() - t_s);
-  if (t_s >= t.back()) return s.back() + end_speed(true) * (t_s - t.back());
+  if (t_s <= t.front()) return s.front() - EgoEndSpeed(t, s, false) * (t.front() - t_s);
+  if (t_s >= t.back()) return s.back() + EgoEndSpeed(t, s, true) * (t_s - t.back());
   const size_t k = size_t(std::upper_bound(t.begin(), t.end(), t_s) - t.begin());
   const double u = (t_s - t[k - 1]) / (t[k] - t[k - 1]);
   return (1 - u) * s[k - 1] + u * s[k];
 }
 
 double Traffic::ArcLengthAt(const Agent& a, double t_s) const {
+  if (a.cross_street >= 0) return world_.cross_street_s_m()[size_t(a.cross_street)];
   if (a.follows_ego) return EgoArcLength(t_s + a.time_shift_s) + a.space_shift_m;
   return a.s0_m + a.direction * a.speed_mps * (t_s - t_begin_s_);
 }
 
 bool Traffic::OnRoad(const Agent& a, double t_s) const {
+  if (a.cross_street >= 0) {
+    const double x = CrossMotion(a, t_s).first;
+    return x >= 0 && x <= 2 * cross_length_m_;
+  }
   const double s = ArcLengthAt(a, t_s);
   return s >= 0 && s <= road_length_m_;
 }
 
 AgentState Traffic::StateAt(const Agent& a, double t_s) const {
+  if (a.cross_street >= 0) {
+    AgentState st;
+    st.s_m = world_.cross_street_s_m()[size_t(a.cross_street)];
+    const RoadFrame f = world_.RoadAt(st.s_m);
+    const auto [x, speed] = CrossMotion(a, t_s);
+    const Eigen::Vector2d heading = a.direction * f.left;
+    const Eigen::Vector2d p = f.point + a.direction * (x - cross_length_m_) * f.left + a.lateral_m * f.tangent;
+    st.position_local = Eigen::Vector3d(p.x(), p.y(), world_.GroundZ(p.x(), p.y()));
+    const Eigen::Vector3d xh(heading.x(), heading.y(), 0), z(0, 0, 1);
+    st.R_local_agent.col(0) = xh;
+    st.R_local_agent.col(1) = z.cross(xh);
+    st.R_local_agent.col(2) = z;
+    st.velocity_local = speed * xh;
+    return st;
+  }
   const int proto = a.prototype;
   const bool sidewalk = prototypes()[size_t(proto)].kind != AgentKind::kCar;
   auto place = [&](double s) {

@@ -1,7 +1,8 @@
 // A world that moves: cars driving both directions in the travel lanes of the street the
-// World is built along, pedestrians and cyclists on its sidewalks. Each agent follows a
-// closed-form motion along the road (deterministic from the seed), so its pose and velocity
-// are known at any time; SweepScene ray casts them at each ray's own time.
+// World is built along, pedestrians and cyclists on its sidewalks, and cars crossing it on
+// the World's cross streets. Each agent follows a closed-form motion (deterministic from the
+// seed), so its pose and velocity are known at any time; SweepScene ray casts them at each
+// ray's own time.
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +41,22 @@ struct TrafficConfig {
   // Cyclists an hour on each sidewalk, 4.5 +- 1 m/s (16 km/h: El-Geneidy et al. 2007,
   // Montreal cyclists' mean speed ~15-17 km/h).
   double cyclists_per_h = 8.0;
+  // Cross streets (World::cross_street_s_m()), per approach: a Toronto local road carries
+  // under 2,500 vehicles a day (City of Toronto road classification); 7 % of that in an
+  // off-peak hour (as above), half each way: ~90 vehicles an hour an approach.
+  double cross_flow_veh_per_h = 90.0;
+  // Toronto's local-road speed limit, 40 km/h.
+  double cross_speed_mps = 40.0 / 3.6;
+  // The cross streets are stop-controlled minor roads (two-way stop): a car stops at its
+  // stop line, then crosses when the road leaves it the critical headway, cars behind it
+  // following at the follow-up headway (HCM 2010 Exhibit 19-10, minor-street through
+  // movement across a two-lane major street: 6.5 s and 4.0 s).
+  double critical_headway_s = 6.5;
+  double follow_up_headway_s = 4.0;
+  // Pulling away and braking to a stop: the medians of the real drives' 0-8 m/s starts and
+  // 8-0 m/s stops (Boreas 2021-08-05 and 2021-09-02 ground truth: 1.7 and 1.5 m/s^2).
+  double start_accel_mps2 = 1.7;
+  double stop_decel_mps2 = 1.5;
 };
 
 // The ego vehicle's own drive (its sensor positions in the World's local frame over time):
@@ -60,6 +77,14 @@ struct Agent {
   bool follows_ego = false;
   double s0_m = 0, speed_mps = 0;
   double time_shift_s = 0, space_shift_m = 0;
+  // A car on cross street `cross_street` (an index into World::cross_street_s_m(); -1: on
+  // the road). It drives across the road (direction +1: from its right side, u < 0, to its
+  // left), lateral_m along the road's tangent (keeping right), at speed_mps: it enters at
+  // the far end of its approach at enter_t_s, brakes to stand at distance stop_u_m from the
+  // road (its stop line, or its place in the queue) from arrive_t_s to depart_t_s, then
+  // pulls away across and out to the far end.
+  int cross_street = -1;
+  double enter_t_s = 0, arrive_t_s = 0, depart_t_s = 0, stop_u_m = 0;
 };
 
 struct AgentState {
@@ -99,6 +124,8 @@ class Traffic {
   AgentState StateAt(const Agent& agent, double t_s) const;
   // The ego's arc length along the road at t (extrapolated at its end speeds).
   double EgoArcLength(double t_s) const;
+  // The first time the ego reaches arc length s (-inf before its start, +inf if never).
+  double EgoTimeAt(double s_m) const;
   double road_length_m() const { return road_length_m_; }
   const World& world() const { return world_; }
 
@@ -112,6 +139,11 @@ class Traffic {
   std::vector<double> ego_t_s_, ego_s_m_;  // monotone
   double road_length_m_ = 0;
   double t_begin_s_ = 0;
+  double cross_length_m_ = 0;  // each approach, from the road's centre line out
+  TrafficConfig config_;
+  // A cross car's distance along its path (0 at its approach's far end) and speed at t.
+  std::pair<double, double> CrossMotion(const Agent& agent, double t_s) const;
+  void GenerateCrossTraffic(uint64_t seed, double t_begin_s, double t_end_s);
   std::shared_ptr<const Geometry> geometry_;
 };
 

@@ -171,5 +171,62 @@ TEST_CASE("sweep scene: a ray meets a moving car where the car is at the ray's o
   }
 }
 
+TEST_CASE("traffic: cars cross at the cross streets, stopping first and never into the ego's path") {
+  WorldConfig wc;
+  for (int i = 0; i <= 400; ++i) wc.centerline_enu.push_back(Eigen::Vector3d(2.0 * i, 0, kSensorHeightM));
+  wc.origin_enu = Eigen::Vector3d::Zero();
+  wc.seed = 5;
+  wc.cross_streets = true;
+  auto built = World::Build(wc);
+  REQUIRE(built.ok());
+  const World& world = **built;
+  REQUIRE(!world.cross_street_s_m().empty());
+  // The ego at 10 m/s along the whole street, no stop: the cross cars wait for it to pass.
+  std::vector<EgoSample> ego;
+  for (double t = 0; t <= 80.0 + 1e-9; t += 0.1) ego.push_back({t, Eigen::Vector3d(10.0 * t, 0, kSensorHeightM)});
+  TrafficConfig config;
+  config.cross_flow_veh_per_h = 600;  // busy, so that queues form
+  auto generated = Traffic::Generate(world, config, ego, 0.0, 80.0, 9);
+  REQUIRE(generated.ok());
+  const Traffic& traffic = **generated;
+  int crossing = 0, queued = 0, seen_crossing = 0;
+  for (const Agent& a : traffic.agents()) {
+    if (a.cross_street < 0) continue;
+    ++crossing;
+    const double s = world.cross_street_s_m()[size_t(a.cross_street)];
+    CHECK(a.depart_t_s >= a.arrive_t_s + 2.0);  // a full stop
+    if (a.stop_u_m > 15.0) ++queued;
+    // Standing: at rest, on its approach side, behind the road's sidewalk, in its lane.
+    const double t_stand = 0.5 * (a.arrive_t_s + a.depart_t_s);
+    if (t_stand > 0 && t_stand < 80) {
+      const AgentState st = traffic.StateAt(a, t_stand);
+      CHECK(st.velocity_local.norm() < 1e-9);
+      const double y = st.position_local.y();
+      CHECK(-a.direction * y >= 4.3 + 3.5);
+      CHECK(st.position_local.x() - s == doctest::Approx(a.direction * World::CrossPavementHalfWidthM() / 2));
+    }
+    // Crossing the road (|y| within the carriageway and sidewalks): the ego is not in the
+    // crossing then; the velocity is the derivative of the position.
+    for (double t = std::max(0.0, a.depart_t_s); t < std::min(80.0, a.depart_t_s + 30.0); t += 0.1) {
+      if (!traffic.OnRoad(a, t)) continue;
+      const AgentState st = traffic.StateAt(a, t);
+      const double y = st.position_local.y();
+      if (y < -4.3 || y > 7.8) continue;
+      ++seen_crossing;
+      const double ego_x = traffic.EgoArcLength(t);
+      CHECK(std::abs(ego_x - s) > World::CrossPavementHalfWidthM() + 2.5);
+      const AgentState later = traffic.StateAt(a, t + 0.01), earlier = traffic.StateAt(a, t - 0.01);
+      const Eigen::Vector3d v = (later.position_local - earlier.position_local) / 0.02;
+      CHECK((v.head<2>() - st.velocity_local.head<2>()).norm() < 0.05);
+      CHECK(st.R_local_agent(1, 0) == doctest::Approx(a.direction));  // heading across (+-y)
+    }
+  }
+  MESSAGE(crossing << " cross cars, " << queued << " queued behind another, " << seen_crossing
+                   << " samples on the road");
+  CHECK(crossing > 20);
+  CHECK(queued > 0);
+  CHECK(seen_crossing > 50);
+}
+
 }  // namespace
 }  // namespace whiteout::sim

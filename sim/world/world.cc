@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "sim/world/internal/cross_streets.h"
 #include "sim/world/internal/layout.h"
 #include "sim/world/internal/embree_ray.h"
 #include "sim/world/internal/mesh_builder.h"
@@ -25,6 +26,7 @@ struct World::Impl {
   std::vector<std::vector<uint32_t>> primitive_object;  // geomID, primID -> object
   size_t num_triangles = 0;
   std::optional<internal::RouteFrame> route;
+  std::vector<double> cross_s_m;
   float top_z = 0;  // above everything: start of the downward ground rays
 
   ~Impl() {
@@ -55,7 +57,8 @@ Result<std::unique_ptr<World>> World::Build(const WorldConfig& config) {
   impl->route = std::move(route).value();
 
   internal::MeshBuilder mesh(kNumMaterials);
-  if (Status st = internal::BuildLayout(*impl->route, config, mesh, impl->objects); !st.ok()) {
+  if (config.cross_streets) impl->cross_s_m = internal::PlaceCrossStreets(*impl->route, config.seed);
+  if (Status st = internal::BuildLayout(*impl->route, config, impl->cross_s_m, mesh, impl->objects); !st.ok()) {
     return st.error();
   }
 
@@ -131,6 +134,13 @@ const std::vector<WorldObject>& World::objects() const { return impl_->objects; 
 size_t World::num_triangles() const { return impl_->num_triangles; }
 
 double World::road_length_m() const { return impl_->route->length_m(); }
+
+const std::vector<double>& World::cross_street_s_m() const { return impl_->cross_s_m; }
+double World::cross_street_length_m() const {
+  return std::max(impl_->config.corridor_m, impl_->config.hinterland_m);
+}
+double World::CrossPavementHalfWidthM() { return internal::kCrossPavementHalfM; }
+double World::CrossAllowanceHalfWidthM() { return internal::kCrossAllowanceHalfM; }
 
 RoadFrame World::RoadAt(double s_m) const {
   const internal::RouteSample r = impl_->route->At(s_m);

@@ -95,6 +95,9 @@ struct WorldConfig {
   // != 0: the parked cars are drawn from it (each drive its own, as on a real street)
   // instead of from change_seed; 0: as before.
   uint64_t parked_car_seed = 0;
+  // Local cross streets at right angles, drawn from `seed` (sim/world/internal/cross_streets.h):
+  // gaps in everything along the road, their pavement out to the scene's edge.
+  bool cross_streets = false;
   std::vector<BoxSpec> extra_boxes;
 };
 
@@ -132,6 +135,13 @@ class World {
   double road_length_m() const;
   RoadFrame RoadAt(double s_m) const;
   std::optional<double> RoadArcLength(const Eigen::Vector2d& p_local, double max_m) const;
+  // Arc lengths of the cross streets' centre lines along the road (ascending; empty without
+  // WorldConfig::cross_streets), and the half widths of their pavement and road allowance.
+  const std::vector<double>& cross_street_s_m() const;
+  // How far each cross street runs out from the road, either side (the scene's edge).
+  double cross_street_length_m() const;
+  static double CrossPavementHalfWidthM();
+  static double CrossAllowanceHalfWidthM();
 
   struct Impl;
 

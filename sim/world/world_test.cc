@@ -347,5 +347,52 @@ TEST_CASE("the hinterland fills the blocks behind the first row out to its dista
   MESSAGE("azimuths with a first hit beyond 90 m: " << far_hits);
 }
 
+TEST_CASE("cross streets: right angles every 180-460 m, a clear allowance, pavement out to the edge") {
+  // 1.6 km straight along +x: every cross street lies on it.
+  WorldConfig c;
+  for (int i = 0; i <= 800; ++i) c.centerline_enu.push_back(Eigen::Vector3d(2.0 * i, 0, 2.0));
+  c.origin_enu = Eigen::Vector3d::Zero();
+  c.seed = 5;
+  const auto plain = BuildOrDie(c);
+  CHECK(plain->cross_street_s_m().empty());
+  c.cross_streets = true;
+  const auto w = BuildOrDie(c);
+  const std::vector<double>& cross = w->cross_street_s_m();
+  REQUIRE(cross.size() >= 3);
+  for (size_t i = 1; i < cross.size(); ++i) {
+    CHECK(cross[i] - cross[i - 1] >= 180.0);
+    CHECK(cross[i] - cross[i - 1] <= 2 * 460.0);  // a skipped one (near an end) doubles a gap
+  }
+  const double half = World::CrossPavementHalfWidthM(), allowance = World::CrossAllowanceHalfWidthM();
+  // Nothing stands in a road allowance (buildings, trees, fences, cars, poles, signs); the
+  // same layout elsewhere.
+  int near_before = 0;
+  for (const auto& o : w->objects()) {
+    if (o.kind == ObjectKind::kGround) continue;
+    for (double s : cross) {
+      const double x0 = o.center_local.x() - o.half_extent.x(), x1 = o.center_local.x() + o.half_extent.x();
+      CAPTURE(s);
+      CAPTURE(static_cast<int>(o.kind));
+      CHECK_FALSE((x1 > s - half && x0 < s + half));
+    }
+  }
+  for (const auto& o : plain->objects())
+    for (double s : cross)
+      if (o.kind != ObjectKind::kGround && std::abs(o.center_local.x() - s) < allowance) ++near_before;
+  CHECK(near_before > 5);  // without cross streets the street is built through there
+  for (double s : cross) {
+    // Pavement on the cross street 30 m out either side, grass beside it; the road's
+    // sidewalk is at road level across it, a curb height up away from it.
+    for (double y : {-30.0, 30.0}) {
+      auto on = w->FirstHit(Eigen::Vector3f(float(s), float(y), 20.f), Eigen::Vector3f(0, 0, -1), 0.f, 40.f);
+      REQUIRE(on.has_value());
+      CHECK(on->material_id == kMatAsphalt);
+      CHECK(w->objects()[on->geometry_id].kind == ObjectKind::kGround);
+    }
+    CHECK(std::abs(w->GroundZ(s, -5.5)) < 0.02);
+    CHECK(std::abs(w->GroundZ(s + 60.0, -5.5) - 0.12) < 0.02);
+  }
+}
+
 }  // namespace
 }  // namespace whiteout::sim

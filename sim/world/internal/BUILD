@@ -5,11 +5,13 @@ package(default_visibility = ["//sim/world:__pkg__"])
 cc_library(
     name = "internal",
     srcs = [
+        "cross_streets.cc",
         "layout.cc",
         "mesh_builder.cc",
         "route_frame.cc",
     ],
     hdrs = [
+        "cross_streets.h",
         "embree_ray.h",
         "layout.h",
         "mesh_builder.h",

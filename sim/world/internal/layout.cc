@@ -1,5 +1,7 @@
 #include "sim/world/internal/layout.h"
 
+#include "sim/world/internal/cross_streets.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -49,13 +51,14 @@ double ValueNoise2(uint64_t seed, double x, double y, double cell) {
 
 class LayoutBuilder {
  public:
-  LayoutBuilder(const RouteFrame& route, const WorldConfig& config, MeshBuilder& mesh,
-                std::vector<WorldObject>& objects)
-      : route_(route), config_(config), mesh_(mesh), objects_(objects) {}
+  LayoutBuilder(const RouteFrame& route, const WorldConfig& config, const std::vector<double>& cross_s_m,
+                MeshBuilder& mesh, std::vector<WorldObject>& objects)
+      : route_(route), config_(config), cross_(cross_s_m), mesh_(mesh), objects_(objects) {}
 
   Status Run() {
     Road();
     if (Status st = Terrain(); !st.ok()) return st;
+    CrossStreets();
     for (const BoxSpec& b : config_.extra_boxes) {
       if (b.material_id < 0 || b.material_id >= kNumMaterials) {
         return Error{"sim/world: extra box material " + std::to_string(b.material_id) +
@@ -83,6 +86,11 @@ class LayoutBuilder {
 
  private:
   bool winter() const { return config_.season == Season::kWinter; }
+  // An object spanning [s0, s1] along the road would stand in a cross street (margin_m more).
+  bool Crossing(double s0, double s1, double margin_m) const { return NearCrossStreet(cross_, s0, s1, margin_m); }
+  // Within a cross street's pavement and its corners (a 3 m curb radius): sidewalks and
+  // curbs give way to the road surface, snowbanks are ploughed away.
+  static constexpr double kCornerMarginM = kCrossPavementHalfM + 3.0 - kCrossAllowanceHalfM;
   uint64_t side_key(int side) const { return side > 0 ? 1u : 2u; }
 
   uint32_t NewObject(ObjectKind kind) {
@@ -154,12 +162,15 @@ class LayoutBuilder {
     for (size_t i = 0; i + 1 < S.size(); ++i) {
       const RouteSample& a = S[i];
       const RouteSample& b = S[i + 1];
+      const bool crossing = Crossing(a.s, b.s, kCornerMarginM);
       for (int k = 0; k + 1 < np; ++k) {
         int mat = strip_mat[k];
         if (mat == -2) mat = (std::fmod(a.s, 12.0) < 3.0) ? kMatLanePaint : kMatAsphalt;
+        const bool verge = k <= 2 || k >= 8;  // outside the curbs
+        if (crossing && verge) mat = kMatAsphalt;
         auto pt = [&](const RouteSample& r, const P& p) {
           const Eigen::Vector2d xy = r.p + p.u * r.n;
-          return Eigen::Vector3d(xy.x(), xy.y(), r.ground_z + p.dz);
+          return Eigen::Vector3d(xy.x(), xy.y(), r.ground_z + (crossing ? 0.0 : p.dz));
         };
         mesh_.AddQuad(mat, pt(a, prof[k]), pt(b, prof[k]), pt(b, prof[k + 1]),
                       pt(a, prof[k + 1]));
@@ -236,6 +247,34 @@ class LayoutBuilder {
     return Ok{};
   }
 
+  // ---- cross streets: their pavement from the road ribbon's edge out to the scene's edge,
+  // on the terrain (its height formula above, 4 cm up) ----
+  void CrossStreets() {
+    if (cross_.empty()) return;
+    NewObject(ObjectKind::kGround);
+    const double far = std::max(config_.corridor_m, config_.hinterland_m);
+    const uint64_t terrain_seed = HashSeed({config_.seed, kStreamTerrain});
+    const double ribbon_edge[2] = {kCurbRightM + kSidewalkWidthM + 1.0, kCurbLeftM + kSidewalkWidthM + 1.0};
+    const int mat = winter() ? kMatSnowCover : kMatAsphalt;
+    for (double c : cross_) {
+      const double ground_z = route_.At(c).ground_z;
+      for (int side : {-1, 1}) {
+        auto at = [&](double along, double u) {
+          const Eigen::Vector3d p = route_.Point(c + along, side * u);
+          const double ramp = std::clamp((u - 14.0) / 20.0, 0.0, 1.0);
+          const double z = ground_z - 0.08 + ramp * 0.6 * ValueNoise2(terrain_seed, p.x(), p.y(), 35.0) + 0.04;
+          return Eigen::Vector3d(p.x(), p.y(), z);
+        };
+        const double edge = ribbon_edge[side > 0 ? 1 : 0];
+        for (double u = edge; u < far; u += 2.5) {
+          const double v = std::min(far, u + 2.5);
+          const double h = kCrossPavementHalfM;
+          mesh_.AddQuad(mat, at(-h, u), at(h, u), at(h, v), at(-h, v));
+        }
+      }
+    }
+  }
+
   // Box aligned with the route frame at arc length s: centre lateral offset u_center
   // (signed), length along the tangent, depth across, height from the ground.
   void FrameBox(int mat, const RouteSample& f, double along, double u_center, double length,
@@ -283,6 +322,7 @@ class LayoutBuilder {
       s += len + gap;
       if (s_mid > route_.length_m()) break;
       if (Removed(kStreamBuildings, side, id, 0.05)) continue;
+      if (Crossing(s_mid - len / 2, s_mid + len / 2, 1.0)) continue;
       const RouteSample f = route_.At(s_mid);
       const double u_c = side * (setback + depth / 2);
       const Eigen::Vector2d c = f.p + u_c * f.n;
@@ -342,6 +382,7 @@ class LayoutBuilder {
         case Zone::kCommercial: p_hedge = 0.1, p_chain = 0.05; break;
       }
       if (Removed(kStreamYard, side, id, 0.1)) continue;
+      if (Crossing(s0, s1, 0.5)) continue;
       const double u = side * a;
       if (!Clear({route_.Point(s0, u).head<2>(), route_.Point((s0 + s1) / 2, u).head<2>(),
                   route_.Point(s1, u).head<2>()},
@@ -418,6 +459,7 @@ class LayoutBuilder {
       s += rng.Uniform(8, 15);
       Rng tree_rng(shape_seed ^ 0x5bd1e995u);
       if (!present || Removed(kStreamTrees, side, id, 0.03)) continue;
+      if (Crossing(s_here, s_here, 1.5)) continue;
       const Eigen::Vector3d base = route_.Point(s_here, side * a);
       if (!Clear({base.head<2>()}, a - 0.5)) continue;
       Tree(tree_rng, base, shape_seed, 1.0);
@@ -439,6 +481,7 @@ class LayoutBuilder {
         const uint64_t id = counter++;
         if (ZoneAt(side, s + ds) != Zone::kPark) continue;
         if (Removed(kStreamPark, side, id, 0.03)) continue;
+        if (Crossing(s + ds, s + ds, 3.0)) continue;
         const Eigen::Vector3d base = route_.Point(s + ds, side * a);
         if (!Clear({base.head<2>()}, curb + 4.0)) continue;
         Rng tree_rng(shape_seed ^ 0x5bd1e995u);
@@ -459,6 +502,7 @@ class LayoutBuilder {
         const double h = rng.Uniform(7, 9.5);
         const uint64_t id = counter++;
         if (Removed(kStreamSidewalk, side, id, 0.02)) continue;
+        if (Crossing(s, s, kCornerMarginM + 0.5)) continue;
         const RouteSample f = route_.At(s);
         const Eigen::Vector2d xy = f.p + side * a * f.n;
         if (!Clear({xy}, a - 0.3)) continue;
@@ -478,6 +522,7 @@ class LayoutBuilder {
       const double plate = rng.Uniform(0.55, 0.9);
       const uint64_t id = counter++;
       if (Removed(kStreamSidewalk, side, id, 0.1)) continue;
+      if (Crossing(s + 1.5, s + 1.5, kCornerMarginM + 0.5)) continue;
       const RouteSample f = route_.At(s);
       const Eigen::Vector2d xy = f.p + side * a * f.n + 1.5 * f.t;
       if (!Clear({xy}, a - 0.3)) continue;
@@ -512,6 +557,8 @@ class LayoutBuilder {
       const double s_mid = s + slot / 2 + shift;
       s += slot;
       if (!occupied || s_mid > route_.length_m()) continue;
+      // No parking within 9 m of an intersection (City of Toronto Municipal Code 950-400).
+      if (Crossing(s_mid - len / 2, s_mid + len / 2, kCrossPavementHalfM + 9.0 - kCrossAllowanceHalfM)) continue;
       const double a = curb - 0.25 - width / 2;
       const RouteSample f = route_.At(s_mid);
       const Eigen::Vector2d c = f.p + side * a * f.n;
@@ -539,13 +586,13 @@ class LayoutBuilder {
       if (container) {
         const double w = 2.44, l = rng.Bernoulli(0.5) ? 6.06 : 12.19;
         const Eigen::Vector2d c = f.p + side * (a + w / 2) * f.n;
-        if (!Clear(Footprint(c, f.t, l, w), a - 0.5)) continue;
+        if (Crossing(s - l / 2, s + l / 2, 1.0) || !Clear(Footprint(c, f.t, l, w), a - 0.5)) continue;
         NewObject(ObjectKind::kStructure);
         FrameBox(kMatContainer, f, 0, side * (a + w / 2), l, w, -0.1, 2.7);
       } else {
         const double l = rng.Uniform(8, 16), h = rng.Uniform(1.5, 2.5);
         const Eigen::Vector2d c = f.p + side * (a + 0.15) * f.n;
-        if (!Clear(Footprint(c, f.t, l, 0.3), a - 0.5)) continue;
+        if (Crossing(s - l / 2, s + l / 2, 1.0) || !Clear(Footprint(c, f.t, l, 0.3), a - 0.5)) continue;
         NewObject(ObjectKind::kStructure);
         FrameBox(kMatConcrete, f, 0, side * (a + 0.15), l, 0.3, -0.2, h + 0.2);
       }
@@ -615,6 +662,7 @@ class LayoutBuilder {
       s += len + gap;
       if (s_mid > s1) break;
       if (Removed(kStreamHinterland, side, id, 0.05)) continue;
+      if (Crossing(s_mid - len / 2, s_mid + len / 2, 1.0)) continue;
       const RouteSample f = route_.At(s_mid);
       const double u_near = front + facing * setback;
       const double u_c = side * (u_near + facing * depth / 2);
@@ -638,6 +686,7 @@ class LayoutBuilder {
       const uint64_t shape_seed = rng->Next();
       const uint64_t id = (*counter)++;
       if (!present || Removed(kStreamHinterland, side, id, 0.03)) continue;
+      if (Crossing(s, s, 2.0)) continue;
       const Eigen::Vector3d base = route_.Point(s, side * (u + jitter));
       if (!Clear({base.head<2>()}, std::min(u, config_.corridor_m) - 3.0)) continue;
       Rng tree_rng(shape_seed ^ 0x5bd1e995u);
@@ -655,7 +704,7 @@ class LayoutBuilder {
       const double s = S[i].s;
       // Gaps (driveways, crossings) where the low-frequency noise is negative enough.
       const double g = ValueNoise2(nseed, s, 0, 9.0);
-      if (g < -0.45) {
+      if (g < -0.45 || Crossing(s, S[i + 1].s, kCornerMarginM)) {
         open = false;
         continue;
       }
@@ -683,15 +732,16 @@ class LayoutBuilder {
 
   const RouteFrame& route_;
   const WorldConfig& config_;
+  const std::vector<double>& cross_;
   MeshBuilder& mesh_;
   std::vector<WorldObject>& objects_;
 };
 
 }  // namespace
 
-Status BuildLayout(const RouteFrame& route, const WorldConfig& config, MeshBuilder& mesh,
-                   std::vector<WorldObject>& objects) {
-  return LayoutBuilder(route, config, mesh, objects).Run();
+Status BuildLayout(const RouteFrame& route, const WorldConfig& config, const std::vector<double>& cross_s_m,
+                   MeshBuilder& mesh, std::vector<WorldObject>& objects) {
+  return LayoutBuilder(route, config, cross_s_m, mesh, objects).Run();
 }
 
 }  // namespace whiteout::sim::internal

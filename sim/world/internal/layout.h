@@ -17,8 +17,9 @@ inline constexpr double kCurbLeftM = 7.8;
 inline constexpr double kCurbHeightM = 0.12;
 inline constexpr double kSidewalkWidthM = 3.5;
 
-// Emits the whole scene. objects[i].kind is set; extents are filled in by the caller.
-Status BuildLayout(const RouteFrame& route, const WorldConfig& config, MeshBuilder& mesh,
-                   std::vector<WorldObject>& objects);
+// Emits the whole scene, with the cross streets at arc lengths cross_s_m (ascending; see
+// cross_streets.h). objects[i].kind is set; extents are filled in by the caller.
+Status BuildLayout(const RouteFrame& route, const WorldConfig& config, const std::vector<double>& cross_s_m,
+                   MeshBuilder& mesh, std::vector<WorldObject>& objects);
 
 }  // namespace whiteout::sim::internal
