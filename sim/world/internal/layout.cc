@@ -557,7 +557,7 @@ class LayoutBuilder {
       const double s_mid = s + slot / 2 + shift;
       s += slot;
       if (!occupied || s_mid > route_.length_m()) continue;
-      // No parking within 9 m of an intersection (City of Toronto Municipal Code 950-400).
+      // No parking within 9 m of an intersection (Toronto's parking rules).
       if (Crossing(s_mid - len / 2, s_mid + len / 2, kCrossPavementHalfM + 9.0 - kCrossAllowanceHalfM)) continue;
       const double a = curb - 0.25 - width / 2;
       const RouteSample f = route_.At(s_mid);
