@@ -21,7 +21,7 @@
 #include "eval/odometry_file.h"
 #include "eval/report/teach_vertex_poses.h"
 #include "sensors/radar/radar_detect.h"
-#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/open_sequence.h"
 
 namespace whiteout::apps {
 namespace {
@@ -73,7 +73,7 @@ int ExportScan(const CliArgs& args) {
   if (sensor != "lidar" && sensor != "radar") return Fail("--sensor must be lidar or radar");
   auto index = args.GetInt("index", 0);
   if (!index.ok()) return Fail(index.error().message);
-  auto seq = sensors::BoreasFolder::Open(*args.Get("sequence"));
+  auto seq = sensors::OpenSequence(*args.Get("sequence"));
   if (!seq.ok()) return Fail(seq.error().message);
   const auto s = sensor == "lidar" ? sensors::Sensor::kLidar : sensors::Sensor::kRadar;
   const size_t frames = (*seq)->FrameTimes(s).size();
@@ -115,7 +115,7 @@ int RunExportCommand(int argc, char** argv) {
   const std::vector<OptionSpec> specs = {
       {"out", true, true, "PLY file to write"},
       {"map", true, false, "map: map directory written by `whiteout teach`"},
-      {"sequence", true, false, "scan: Boreas sequence folder"},
+      {"sequence", true, false, "scan: a sequence folder (Boreas, RADIATE, Oxford, MulRan)"},
       {"sensor", true, false, "scan: lidar | radar"},
       {"index", true, false, "scan: frame index (default 0)"},
       {"pred", true, false, "trajectory: odometry prediction file (<sequence>.txt)"},

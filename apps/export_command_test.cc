@@ -9,6 +9,7 @@
 
 #include "core/map/map_io.h"
 #include "eval/odometry_file.h"
+#include "tests/support/shared_data.h"
 #include "tests/support/test_dir.h"
 
 namespace whiteout::apps {
@@ -64,6 +65,27 @@ TEST_CASE("export trajectory writes the odometry path as a PLY line set") {
   CHECK(lines.points_.size() == 5);
   CHECK(lines.lines_.size() == 4);
   CHECK(lines.points_[4].x() == doctest::Approx(8.0));  // inv(T_vi) positions
+}
+
+TEST_CASE("export scan reads any dataset folder: RADIATE's radar targets and lidar sweep") {
+  const fs::path dir = testing::FreshTestDir("export_radiate");
+  const std::string radiate = testing::SharedDataPath("radiate-fog").string();
+  for (const std::string sensor : {"radar", "lidar"}) {
+    CAPTURE(sensor);
+    const fs::path out = dir / (sensor + ".ply");
+    REQUIRE(Run({"export", "scan", "--sequence", radiate, "--sensor", sensor, "--index", "1", "--out",
+                 out.string()}) == 0);
+    open3d::geometry::PointCloud pcd;
+    REQUIRE(open3d::io::ReadPointCloud(out.string(), pcd));
+    // The fog scans: some 600-2,000 radar targets, ~20,000 lidar points.
+    CHECK(pcd.points_.size() > (sensor == "radar" ? 300u : 10000u));
+    double far = 0;
+    for (const auto& p : pcd.points_) far = std::max(far, p.head<2>().norm());
+    CHECK(far > 20.0);
+    CHECK(far < (sensor == "radar" ? 101.0 : 120.0));
+  }
+  CHECK(Run({"export", "scan", "--sequence", radiate, "--sensor", "radar", "--index", "10", "--out",
+             (dir / "none.ply").string()}) == 1);  // 10 radar frames: 0-9
 }
 
 TEST_CASE("export of a missing map fails and writes nothing") {

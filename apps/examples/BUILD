@@ -12,7 +12,7 @@ cc_binary(
         "//core/pipeline",
         "//sensors/lidar",
         "//sensors/radar",
-        "//sensors/sequence:boreas_folder",
+        "//sensors/sequence:open_sequence",
         "@fmt",
     ],
 )

@@ -27,7 +27,7 @@
 #include "core/pipeline/repeat.h"
 #include "sensors/lidar/lidar_preprocess.h"
 #include "sensors/radar/radar_detect.h"
-#include "sensors/sequence/boreas_folder.h"
+#include "sensors/sequence/open_sequence.h"
 
 namespace whiteout::apps {
 namespace {
@@ -117,7 +117,7 @@ int Run(int argc, char** argv) {
     fmt::print(stderr, "realtime_node: --speed and --max-frames must be numbers >= 0\n");
     return 2;
   }
-  auto seq = sensors::BoreasFolder::Open(*args->Get("sequence"));
+  auto seq = sensors::OpenSequence(*args->Get("sequence"));
   if (!seq.ok()) {
     fmt::print(stderr, "realtime_node: {}\n", seq.error().message);
     return 1;
