@@ -394,5 +394,38 @@ TEST_CASE("cross streets: right angles every 180-460 m, a clear allowance, pavem
   }
 }
 
+TEST_CASE("a cross street's arm ends where it runs into another stretch of the route") {
+  // A hairpin: 600 m east at road height 0, a half circle of 50 m radius, then west 100 m
+  // apart and 4 m lower. Cross streets on the east leg point their left arms at the west leg.
+  WorldConfig c;
+  for (int i = 0; i <= 300; ++i) c.centerline_enu.push_back(Eigen::Vector3d(2.0 * i, 0, 2.0));
+  for (int i = 1; i < 80; ++i) {
+    const double a = M_PI * i / 80.0;
+    c.centerline_enu.push_back(Eigen::Vector3d(600 + 50 * std::sin(a), 50 - 50 * std::cos(a), 2.0 - 2.0 * i / 80.0));
+  }
+  for (int i = 0; i <= 300; ++i) {
+    const double x = 600 - 2.0 * i;
+    c.centerline_enu.push_back(Eigen::Vector3d(x, 100, 2.0 - 2.0 - 2.0 * std::min(1.0, (600 - x) / 100.0)));
+  }
+  c.origin_enu = Eigen::Vector3d::Zero();
+  c.seed = 5;
+  c.cross_streets = true;
+  c.hinterland_m = 200;
+  const auto w = BuildOrDie(c);
+  int checked = 0;
+  for (double s : w->cross_street_s_m()) {
+    if (s < 30 || s > 490) continue;  // on the east leg, across from the west leg's flat part
+    ++checked;
+    // Its own pavement near its road; the west leg's road where the arm would have crossed it,
+    // not a slab of pavement at the east leg's height 4 m above it.
+    auto own = w->FirstHit(Eigen::Vector3f(float(s), 30.f, 20.f), Eigen::Vector3f(0, 0, -1), 0.f, 40.f);
+    REQUIRE(own.has_value());
+    CHECK(own->material_id == kMatAsphalt);
+    CHECK(std::abs(w->GroundZ(s, 100.0) - (-4.0)) < 0.05);
+    CHECK(std::abs(w->GroundZ(s, 75.0) - (-4.0)) < 0.7);  // the west leg's verge and terrain
+  }
+  CHECK(checked >= 1);
+}
+
 }  // namespace
 }  // namespace whiteout::sim

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 
 #include "sim/world/materials.h"
 #include "sim/world/random.h"
@@ -248,7 +249,9 @@ class LayoutBuilder {
   }
 
   // ---- cross streets: their pavement from the road ribbon's edge out to the scene's edge,
-  // on the terrain (its height formula above, 4 cm up) ----
+  // on the terrain (its height formula above, from the nearest route sample, 4 cm up). An
+  // arm ends where another stretch of the route is nearer than its own road: it has run
+  // into that street's surroundings (a bend of the route ahead or behind). ----
   void CrossStreets() {
     if (cross_.empty()) return;
     NewObject(ObjectKind::kGround);
@@ -256,20 +259,27 @@ class LayoutBuilder {
     const uint64_t terrain_seed = HashSeed({config_.seed, kStreamTerrain});
     const double ribbon_edge[2] = {kCurbRightM + kSidewalkWidthM + 1.0, kCurbLeftM + kSidewalkWidthM + 1.0};
     const int mat = winter() ? kMatSnowCover : kMatAsphalt;
+    const auto& S = route_.samples();
     for (double c : cross_) {
-      const double ground_z = route_.At(c).ground_z;
       for (int side : {-1, 1}) {
-        auto at = [&](double along, double u) {
+        // The pavement's corner at `along` metres from the centre line, u out; nullopt once
+        // the arm has left its own road's surroundings.
+        auto at = [&](double along, double u) -> std::optional<Eigen::Vector3d> {
           const Eigen::Vector3d p = route_.Point(c + along, side * u);
-          const double ramp = std::clamp((u - 14.0) / 20.0, 0.0, 1.0);
-          const double z = ground_z - 0.08 + ramp * 0.6 * ValueNoise2(terrain_seed, p.x(), p.y(), 35.0) + 0.04;
+          const RouteFrame::Nearest n = route_.NearestSample(p.head<2>(), far + 10.0);
+          if (n.index < 0 || n.distance_m < u - 2.0) return std::nullopt;
+          const double ramp = std::clamp((n.distance_m - 14.0) / 20.0, 0.0, 1.0);
+          const double z = S[size_t(n.index)].ground_z - 0.08 +
+                           ramp * 0.6 * ValueNoise2(terrain_seed, p.x(), p.y(), 35.0) + 0.04;
           return Eigen::Vector3d(p.x(), p.y(), z);
         };
         const double edge = ribbon_edge[side > 0 ? 1 : 0];
+        const double h = kCrossPavementHalfM;
         for (double u = edge; u < far; u += 2.5) {
           const double v = std::min(far, u + 2.5);
-          const double h = kCrossPavementHalfM;
-          mesh_.AddQuad(mat, at(-h, u), at(h, u), at(h, v), at(-h, v));
+          const auto a = at(-h, u), b = at(h, u), cc = at(h, v), d = at(-h, v);
+          if (!a || !b || !cc || !d) break;
+          mesh_.AddQuad(mat, *a, *b, *cc, *d);
         }
       }
     }
