@@ -25,10 +25,12 @@ struct ScanRegistrationConfig {
   // Pairing distance of each coarse-to-fine level, metres, non-increasing.
   std::vector<double> max_pairing_dist_m = {1.0, 0.5};
   int max_iterations_per_level = 30;
-  // The last level ends when a step moves the pose by less than both; earlier levels, whose
-  // answer the next one refines, at coarse_convergence_factor times these.
-  double converged_trans_m = 1e-4;
-  double converged_rot_deg = 1e-3;
+  // The last level ends when a step moves the pose by less than both (a tenth of what
+  // registration is accurate to on real lidar pairs, 6 mm / 0.06 deg: the steps after that
+  // change no figure); earlier levels, whose answer the next one refines, at
+  // coarse_convergence_factor times these.
+  double converged_trans_m = 5e-4;
+  double converged_rot_deg = 5e-3;
   double coarse_convergence_factor = 10.0;
   RobustLoss loss = RobustLoss::Cauchy(0.1);
   // GICP: the covariance of a point across its surface is 1, along its normal this.
