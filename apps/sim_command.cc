@@ -243,10 +243,15 @@ int RunSimCommand(int argc, char** argv) {
   auto seq = sim::SimulatedSequence::Create(std::move(*route), options);
   if (!seq) return fail(seq.error().message, 1);
   if (options.cross_streets) {
+    // The world's road starts before the window with --far-scene: its arc length at the
+    // window's first point (the local origin) is the window's --start-m.
+    const sim::World& world = (*seq)->world();
+    const double s0 = world.RoadArcLength(Eigen::Vector2d::Zero(), 20.0).value_or(0.0);
     std::string where;
-    for (double s : (*seq)->world().cross_street_s_m()) where += fmt::format(" {:.0f}", s);
-    fmt::print(stderr, "sim: {} cross streets, at{} m along the world's road\n",
-               (*seq)->world().cross_street_s_m().size(), where.empty() ? " none" : where);
+    for (double s : world.cross_street_s_m()) where += fmt::format(" {:.0f}", *start_m + s - s0);
+    const size_t n = world.cross_street_s_m().size();
+    if (n == 0) fmt::print(stderr, "sim: no cross street (the road bends or is too short)\n");
+    else fmt::print(stderr, "sim: {} cross street{}, at about{} m of the path\n", n, n == 1 ? "" : "s", where);
   }
   ProgressPrinter progress("sim");
   // Frames are rendered ahead on every core while the previous ones are written.
