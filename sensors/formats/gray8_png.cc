@@ -49,14 +49,16 @@ std::optional<Result<cv::Mat>> DecodeWholeGray8(std::string_view bytes, const Pn
     at += 12 + length;
   }
   const size_t row_bytes = static_cast<size_t>(l.width) + 1;  // a filter byte, then the row
-  std::string raw(row_bytes * static_cast<size_t>(l.height), '\0');
+  // Filled whole by the inflate (checked below), so not zeroed first: 1.35 MB a radar scan.
+  const size_t raw_size = row_bytes * static_cast<size_t>(l.height);
+  const std::unique_ptr<uint8_t[]> raw(new uint8_t[raw_size]);
   thread_local std::unique_ptr<libdeflate_decompressor, void (*)(libdeflate_decompressor*)>
       inflater(libdeflate_alloc_decompressor(), libdeflate_free_decompressor);
   if (!inflater) return Error{name + ": cannot decode PNG (libdeflate could not start)"};
   size_t produced = 0;
   const libdeflate_result r = libdeflate_zlib_decompress(inflater.get(), data.data(), data.size(),
-                                                         raw.data(), raw.size(), &produced);
-  if (r == LIBDEFLATE_INSUFFICIENT_SPACE || (r == LIBDEFLATE_SUCCESS && produced != raw.size()))
+                                                         raw.get(), raw_size, &produced);
+  if (r == LIBDEFLATE_INSUFFICIENT_SPACE || (r == LIBDEFLATE_SUCCESS && produced != raw_size))
     return Error{name + ": cannot decode PNG (its image data is not " +
                  std::to_string(l.height) + " rows of " + std::to_string(l.width) + " bytes)"};
   if (r != LIBDEFLATE_SUCCESS) return Error{name + ": cannot decode PNG (corrupt image data)"};
@@ -64,8 +66,7 @@ std::optional<Result<cv::Mat>> DecodeWholeGray8(std::string_view bytes, const Pn
   const size_t w = static_cast<size_t>(l.width);
   const std::vector<uint8_t> zeros(w, 0);
   for (int y = 0; y < l.height; ++y) {
-    const auto* in =
-        reinterpret_cast<const uint8_t*>(raw.data()) + static_cast<size_t>(y) * row_bytes;
+    const uint8_t* in = raw.get() + static_cast<size_t>(y) * row_bytes;
     uint8_t* out = img.ptr<uint8_t>(y);
     const uint8_t* up = y > 0 ? img.ptr<uint8_t>(y - 1) : zeros.data();
     const uint8_t filter = in[0];

@@ -222,11 +222,7 @@ class LayoutBuilder {
       const size_t k = static_cast<size_t>(iy * nx + ix);
       if (vid[k] == UINT32_MAX) {
         const double x = lo.x() + ix * cell, y = lo.y() + iy * cell;
-        const double d = dist[k];
-        // Flat just under the road ribbon, gentle undulation farther out.
-        const double ramp = std::clamp((d - 14.0) / 20.0, 0.0, 1.0);
-        const double z = S[static_cast<size_t>(nearest[k])].ground_z - 0.08 +
-                         ramp * 0.6 * ValueNoise2(HashSeed({config_.seed, kStreamTerrain}), x, y, 35.0);
+        const double z = TerrainZ(S[static_cast<size_t>(nearest[k])].ground_z, dist[k], x, y);
         vid[k] = mesh_.AddVertex(mat, Eigen::Vector3d(x, y, z));
       }
       return vid[k];
@@ -248,15 +244,21 @@ class LayoutBuilder {
     return Ok{};
   }
 
+  // The terrain's height at (x, y), dist_m from the route whose nearest sample's road lies at
+  // road_z: flat just under the road ribbon, gentle undulation farther out.
+  double TerrainZ(double road_z, double dist_m, double x, double y) const {
+    const double ramp = std::clamp((dist_m - 14.0) / 20.0, 0.0, 1.0);
+    return road_z - 0.08 + ramp * 0.6 * ValueNoise2(HashSeed({config_.seed, kStreamTerrain}), x, y, 35.0);
+  }
+
   // ---- cross streets: their pavement from the road ribbon's edge out to the scene's edge,
-  // on the terrain (its height formula above, from the nearest route sample, 4 cm up). An
+  // on the terrain (TerrainZ from the nearest route sample, 4 cm up). An
   // arm ends where another stretch of the route is nearer than its own road: it has run
   // into that street's surroundings (a bend of the route ahead or behind). ----
   void CrossStreets() {
     if (cross_.empty()) return;
     NewObject(ObjectKind::kGround);
     const double far = std::max(config_.corridor_m, config_.hinterland_m);
-    const uint64_t terrain_seed = HashSeed({config_.seed, kStreamTerrain});
     const double ribbon_edge[2] = {kCurbRightM + kSidewalkWidthM + 1.0, kCurbLeftM + kSidewalkWidthM + 1.0};
     const int mat = winter() ? kMatSnowCover : kMatAsphalt;
     const auto& S = route_.samples();
@@ -268,18 +270,20 @@ class LayoutBuilder {
           const Eigen::Vector3d p = route_.Point(c + along, side * u);
           const RouteFrame::Nearest n = route_.NearestSample(p.head<2>(), far + 10.0);
           if (n.index < 0 || n.distance_m < u - 2.0) return std::nullopt;
-          const double ramp = std::clamp((n.distance_m - 14.0) / 20.0, 0.0, 1.0);
-          const double z = S[size_t(n.index)].ground_z - 0.08 +
-                           ramp * 0.6 * ValueNoise2(terrain_seed, p.x(), p.y(), 35.0) + 0.04;
+          const double z = TerrainZ(S[size_t(n.index)].ground_z, n.distance_m, p.x(), p.y()) + 0.04;
           return Eigen::Vector3d(p.x(), p.y(), z);
         };
-        const double edge = ribbon_edge[side > 0 ? 1 : 0];
         const double h = kCrossPavementHalfM;
-        for (double u = edge; u < far; u += 2.5) {
-          const double v = std::min(far, u + 2.5);
-          const auto a = at(-h, u), b = at(h, u), cc = at(h, v), d = at(-h, v);
-          if (!a || !b || !cc || !d) break;
-          mesh_.AddQuad(mat, *a, *b, *cc, *d);
+        double u = ribbon_edge[side > 0 ? 1 : 0];
+        // Strips 2.5 m deep, each sharing its near corners with the last one's far corners.
+        auto a = at(-h, u), b = at(h, u);
+        while (a && b && u < far) {
+          u = std::min(far, u + 2.5);
+          auto c_far = at(h, u), d_far = at(-h, u);
+          if (!c_far || !d_far) break;
+          mesh_.AddQuad(mat, *a, *b, *c_far, *d_far);
+          a = d_far;
+          b = c_far;
         }
       }
     }
