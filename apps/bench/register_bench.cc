@@ -12,7 +12,8 @@
 // downsampled at 0.3 m; PCL GICP (pcl::VoxelGrid 0.3 m, then GeneralizedIterativeClosestPoint,
 // max correspondence 1.0 m, 50 iterations), PCL reading through the project's reader (PCL's
 // own PLY reader is not in the benchmark's dependencies). Times are the median of 3 runs.
-// Usage: register_bench [DATA_ROOT] (default ../shared/data, or $WHITEOUT_DATA).
+// Usage: register_bench [DATA_ROOT] [--whiteout-only] (default ../shared/data, or
+// $WHITEOUT_DATA); --whiteout-only times whiteout's two methods alone (profiling).
 #include <open3d/geometry/KDTreeSearchParam.h>
 #include <open3d/geometry/PointCloud.h>
 #include <open3d/io/PointCloudIO.h>
@@ -238,17 +239,24 @@ int main(int argc, char** argv) {
   // As `whiteout register` does at its start (each run frees and allocates megabytes).
   base::KeepFreedMemoryForReuse();
   open3d::utility::SetVerbosityLevel(open3d::utility::VerbosityLevel::Error);
-  const fs::path data = BenchDataRoot(argc, argv);
+  bool whiteout_only = false;
+  std::vector<char*> args;
+  for (int i = 0; i < argc; ++i) {
+    if (std::string(argv[i]) == "--whiteout-only") whiteout_only = true;
+    else args.push_back(argv[i]);
+  }
+  const fs::path data = BenchDataRoot(int(args.size()), args.data());
   const fs::path dir = fs::temp_directory_path() / "whiteout-register-bench";
   fs::create_directories(dir);
 
-  const std::vector<std::pair<std::string, Method>> methods = {
+  std::vector<std::pair<std::string, Method>> methods = {
       {"whiteout point-to-plane", [](const PairFiles& p) { return Whiteout(p, estimation::RegistrationCost::kPointToPlane); }},
       {"whiteout gicp", [](const PairFiles& p) { return Whiteout(p, estimation::RegistrationCost::kPlaneToPlane); }},
       {"Open3D p2plane full", [](const PairFiles& p) { return Open3dPointToPlane(p, 0.0); }},
       {"Open3D p2plane 0.3 m", [](const PairFiles& p) { return Open3dPointToPlane(p, kVoxel); }},
       {"PCL GICP 0.3 m", PclGicp},
   };
+  if (whiteout_only) methods.resize(2);
   for (const auto& [set, pairs] :
        {std::pair{std::string("RADIATE fog HDL-32, consecutive sweeps (reference: converged Open3D)"),
                   RadiatePairs(data, dir)},
@@ -284,8 +292,11 @@ int main(int argc, char** argv) {
     for (size_t k = 0; k < methods.size(); ++k) std::printf(" |           %.4f m %.3f deg", max_t[k], max_r[k]);
     std::printf("\n%-24s", "failed");
     for (size_t k = 0; k < methods.size(); ++k) std::printf(" | %-27d", failed[k]);
-    std::printf("\ntime / Open3D p2plane full:");
-    for (size_t k = 0; k < methods.size(); ++k) std::printf(" %s %.2fx;", methods[k].first.c_str(), sum_ms[k] / sum_ms[2]);
+    if (!whiteout_only) {
+      std::printf("\ntime / Open3D p2plane full:");
+      for (size_t k = 0; k < methods.size(); ++k)
+        std::printf(" %s %.2fx;", methods[k].first.c_str(), sum_ms[k] / sum_ms[2]);
+    }
     std::printf("\n\n");
   }
   return 0;
