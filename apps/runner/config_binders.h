@@ -120,6 +120,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   v("max_prior_chi2", c.max_prior_chi2);
   v("max_vertex_distance_m", c.max_vertex_distance_m);
   v("lost_after_s", c.lost_after_s);
+  v("lost_after_m", c.lost_after_m);
   v("max_search_offsets", c.max_search_offsets);
   v("search_vertices", c.search_vertices);
   v("search_vertices_per_scan", c.search_vertices_per_scan);

@@ -26,6 +26,10 @@ LocalizationConfig Common() {
   c.max_vertex_distance_m = 20.0;
   // Lost after 2 s without a localization (20 lidar sweeps, 8 radar scans): search again.
   c.lost_after_s = 2.0;
+  // ... and 5 m driven since: at the paper's worst odometry drift (radar, 2.0 % of the
+  // distance) 5 m moves the dead-reckoned prior 0.1 m, a third of lidar tracking's 0.3 m
+  // plane gate, so the tracking prior still holds; at >= 2.5 m/s the 2 s come first.
+  c.lost_after_m = 5.0;
   // Degenerate: the points cannot pin the weakest horizontal direction to 0.5 m (1 sigma),
   // so the answer there is the prior's. On the 150 m simulated repeat the weakest 1-sigma
   // reached 0.064 m (lidar-to-lidar), 0.058 m (radar-to-radar), 0.20 m (radar-to-lidar).
@@ -192,6 +196,8 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
       !(c.max_vertex_distance_m > 0.0) || !(c.lost_after_s > 0.0))
     return Error{"localization: max_weakest_sigma_m, max_prior_chi2, max_vertex_distance_m and "
                  "lost_after_s must be positive"};
+  if (!(c.lost_after_m >= 0.0) || !std::isfinite(c.lost_after_m))
+    return Error{"localization.lost_after_m must be >= 0 and finite (0: lost after lost_after_s alone)"};
   if (c.icp.max_iterations < 1) return Error{"localization.max_iterations must be >= 1"};
   if (!(c.icp.loss.k > 0.0) || !(c.icp.loss_growth_rad >= 0.0) ||
       !std::isfinite(c.icp.loss_growth_rad))

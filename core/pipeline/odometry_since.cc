@@ -20,10 +20,13 @@ void OdometrySince::Reset(const OdometryEstimate& a) {
   T_a0_ = a.T_r0;
   T_prev0_ = a.T_r0;
   T_ra_ = {SE3(), Matrix6d::Zero()};
+  path_m_ = 0.0;
 }
 
 void OdometrySince::Add(const OdometryEstimate& e) {
-  T_ra_ = map::Compose({e.T_r0 * T_prev0_.Inverse(), IncrementCovariance(e)}, T_ra_);
+  const SE3 T_r_prev = e.T_r0 * T_prev0_.Inverse();
+  T_ra_ = map::Compose({T_r_prev, IncrementCovariance(e)}, T_ra_);
+  path_m_ += T_r_prev.Translation().norm();
   T_ra_.T = e.T_r0 * T_a0_.Inverse();  // the mean straight from the odometry, no round-off
   T_prev0_ = e.T_r0;
 }

@@ -16,10 +16,13 @@ class OdometrySince {
   void Add(const OdometryEstimate& estimate);  // T_ra <- T_{r,prev} T_{prev,a}
   const map::UncertainTransform& T_ra() const { return T_ra_; }
   const geometry::SE3& T_a0() const { return T_a0_; }
+  // The path driven from a to r: the sum of the scans' translation increments.
+  double path_m() const { return path_m_; }
 
  private:
   geometry::SE3 T_a0_, T_prev0_;
   map::UncertainTransform T_ra_;
+  double path_m_ = 0.0;
 };
 
 }  // namespace whiteout::pipeline

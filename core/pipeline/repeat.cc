@@ -58,8 +58,12 @@ Result<Repeat> Repeat::Create(const OdometryConfig& odometry, const Localization
 }
 
 bool Repeat::searching(int64_t stamp_us) const {
-  return !localized_once_ || lost_ ||
-         1e-6 * static_cast<double>(stamp_us - last_localized_us_) > localizer_.config().lost_after_s;
+  if (!localized_once_ || lost_) return true;
+  const LocalizationConfig& lc = localizer_.config();
+  if (1e-6 * static_cast<double>(stamp_us - last_localized_us_) <= lc.lost_after_s) return false;
+  // Scans that cannot pin the pose (too few matches, degenerate) say nothing against the
+  // prior; only the odometry's drift since r' can make it wrong, and that grows with the path.
+  return disagreed_since_rprime_ || since_rprime_.path_m() >= lc.lost_after_m;
 }
 
 Result<OdometryOutput> Repeat::PushOdometry(cloud::PointCloud features, bool* restarted,
@@ -289,7 +293,9 @@ Localization Repeat::LocalizeScan(const OdometryEstimate& f, const cloud::PointC
     if (result.localized()) m = result.vertex;
   }
   spent();
+  if (result.status == LocalizationStatus::kDisagreesWithPrior) disagreed_since_rprime_ = true;
   if (!result.localized()) return result;
+  disagreed_since_rprime_ = false;
   localized_once_ = true;
   lost_ = false;
   search_turn_ = 0;

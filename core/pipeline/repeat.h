@@ -57,7 +57,8 @@ class Repeat {
   const Odometry& odometry() const { return odometry_; }
   size_t num_localized() const { return num_localized_; }
   // True while the repeat searches for the map: before the first localization, after
-  // LocalizationConfig::lost_after_s without one, and after the sensor fell silent.
+  // LocalizationConfig::lost_after_s and lost_after_m without one (or lost_after_s when a
+  // result since disagreed with the prior), and after the sensor fell silent.
   bool searching(int64_t stamp_us) const;
   double localization_seconds() const { return localization_s_; }
 
@@ -90,6 +91,7 @@ class Repeat {
   map::VertexId m_prime_ = 0;              // map vertex of the last localized scan r'
   map::UncertainTransform T_rprime_mprime_;
   OdometrySince since_rprime_;             // T_r,r': the live scan relative to r'
+  bool disagreed_since_rprime_ = false;    // a result since r' disagreed with the prior
   size_t num_localized_ = 0;
   double localization_s_ = 0.0;
   // Silence and restarts: the last scan with features, the prior as it stood then.

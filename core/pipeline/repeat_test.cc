@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <functional>
 #include <vector>
 
@@ -141,6 +142,7 @@ TEST_CASE("after the sensor falls silent the repeat is lost, then searches and l
   const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
   LocalizationConfig config = LocalizationConfig::LidarToLidar();
   config.lost_after_s = 0.25;
+  config.lost_after_m = 0.0;  // lost on time alone
   auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
   REQUIRE(repeat.ok());
   for (size_t i = 0; i < live.scans.size(); ++i) {
@@ -178,6 +180,7 @@ TEST_CASE("a map edge wrong beyond its covariance: the repeat is lost, then loca
   const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
   LocalizationConfig config = LocalizationConfig::LidarToLidar();
   config.lost_after_s = 0.25;
+  config.lost_after_m = 1.0;  // the 2 s and 5 m scaled to the short drive (0.25 s: 1.4 m)
   auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
   REQUIRE(repeat.ok());
   int lost = 0, wrong_localized = 0;
@@ -201,6 +204,44 @@ TEST_CASE("a map edge wrong beyond its covariance: the repeat is lost, then loca
   CHECK(lost > 0);  // the wrong edge is felt
   CHECK(recovered);
   CHECK(wrong_localized == 0);
+}
+
+// A robot parked where its scans cannot be localized (from the fourth scan on only its ground
+// points arrive: nothing on upright structure) keeps its prior while it stands: lost after
+// lost_after_s only once it has driven lost_after_m, or at once on time alone.
+TEST_CASE("a parked robot whose scans cannot be localized is not lost until it has driven lost_after_m") {
+  const Taught t = TeachLidarMap();
+  const auto parked = LidarYardDrive(14, -11.9, -2.6, 0.1, 0.0, 0.0, 1'700'000'000'000'000);
+  for (const double lost_after_m : {5.0, 0.0}) {
+    CAPTURE(lost_after_m);
+    LocalizationConfig config = LocalizationConfig::LidarToLidar();
+    config.lost_after_s = 0.25;
+    config.lost_after_m = lost_after_m;
+    auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", parked.T_robot_sensor});
+    REQUIRE(repeat.ok());
+    int searching_after = 0, failed = 0;
+    for (size_t i = 0; i < parked.scans.size(); ++i) {
+      CAPTURE(i);
+      cloud::PointCloud scan = parked.scans[i].features;
+      if (i >= 3)
+        std::erase_if(scan.points, [](const cloud::CloudPoint& p) { return std::abs(p.normal.z()) < 0.5f; });
+      const bool searching = repeat->searching(scan.stamp_us);
+      auto f = repeat->Push(std::move(scan));
+      REQUIRE_MESSAGE(f.ok(), f.error().message);
+      if (i < 3) continue;
+      CHECK_FALSE(f->localization.localized());
+      failed += !f->localization.localized();
+      // 0.25 s after the last localization (scan 2 at the latest)
+      if (i >= 6) searching_after += searching;
+    }
+    CHECK(repeat->num_localized() >= 1);
+    CHECK(failed == 11);
+    if (lost_after_m > 0.0) {
+      CHECK(searching_after == 0);  // 1.1 s parked: not lost
+    } else {
+      CHECK(searching_after == 8);  // lost on time alone
+    }
+  }
 }
 
 TEST_CASE("after scans stop for 1.6 s the odometry restarts and the repeat finds the map again") {
