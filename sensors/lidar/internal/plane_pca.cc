@@ -169,6 +169,51 @@ void AccumulateWithinRadiusSse2(const CoordSpan* spans, int num_spans, float qx,
 #endif
 }
 
+namespace {
+
+// Ascending eigenvalues of a symmetric positive semi-definite 3x3 matrix without
+// trigonometry: its characteristic polynomial p(x) = det(C - x I) = -x^3 + c2 x^2 - c1 x + c0
+// is positive, decreasing and convex from 0 to the smallest root (p'' > 0 below
+// trace / 3 >= lmin), so Newton's method from 0 climbs to lmin monotonically and fast; the
+// other two are the roots of the quadratic left when it is divided out. Repeated roots (a
+// line's two small ones, a disc's two large ones, a sphere) are ill-conditioned in the
+// polynomial's coefficients and come out to ~1e-8 (double) or ~1e-5 (triple) of lmax, far
+// below what the score and spread resolve; where lmin is repeated the normal is arbitrary.
+Eigen::Vector3d SymmetricPsdEigenvalues(const Eigen::Matrix3d& c) {
+  const double c2 = c(0, 0) + c(1, 1) + c(2, 2);
+  const double c1 = c(0, 0) * c(1, 1) - c(0, 1) * c(0, 1) + c(0, 0) * c(2, 2) - c(0, 2) * c(0, 2) +
+                    c(1, 1) * c(2, 2) - c(1, 2) * c(1, 2);
+  const double c0 = c.determinant();
+  double x = 0.0;
+  // c1 (the sum of the eigenvalues' pairwise products) at rounding level: two are zero (an
+  // exact line, a point), and Newton's first step c0 / c1 is noise over noise.
+  bool ok = c2 > 0.0 && c1 > 1e-12 * c2 * c2;
+  if (ok && c0 > 0.0) {
+    for (int i = 0; i < 32; ++i) {
+      const double p = ((-x + c2) * x - c1) * x + c0;
+      const double dp = (-3.0 * x + 2.0 * c2) * x - c1;
+      if (!(dp < 0.0)) break;
+      const double step = -p / dp;
+      if (!(step > 1e-15 * c2)) break;
+      x += step;
+    }
+    ok = x <= c2 / 3.0;
+  }
+  if (ok) {
+    const double s = c2 - x, q = std::max(0.0, c1 - x * s);  // the other two: sum, product
+    const double hi = 0.5 * (s + std::sqrt(std::max(0.0, s * s - 4.0 * q)));
+    const double mid = hi > 0.0 ? std::min(hi, q / hi) : 0.0;  // q / hi: no cancellation
+    return {std::min(x, mid), std::max(x, mid), hi};
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
+  es.computeDirect(c, Eigen::EigenvaluesOnly);
+  return es.eigenvalues();
+}
+
+}  // namespace
+
+Eigen::Vector3d SymmetricPsdEigenvaluesForTest(const Eigen::Matrix3d& c) { return SymmetricPsdEigenvalues(c); }
+
 PlaneFit FitPlane(const NeighbourMoments& m) {
   PlaneFit fit;
   if (m.count < 3) return fit;
@@ -181,9 +226,7 @@ PlaneFit FitPlane(const NeighbourMoments& m) {
   c(1, 1) = double(m.syy) * inv - my * my;
   c(1, 2) = c(2, 1) = double(m.syz) * inv - my * mz;
   c(2, 2) = double(m.szz) * inv - mz * mz;
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
-  es.computeDirect(c, Eigen::EigenvaluesOnly);  // ascending
-  const Eigen::Vector3d l = es.eigenvalues();
+  const Eigen::Vector3d l = SymmetricPsdEigenvalues(c);  // ascending
   if (!(l(2) > 0.0)) return fit;
   const double lmin = std::max(l(0), 0.0);
   fit.score = static_cast<float>(1.0 - lmin / l(2));
@@ -200,6 +243,7 @@ PlaneFit FitPlane(const NeighbourMoments& m) {
   if (kn > 0.0) {
     fit.normal = (k / std::sqrt(kn)).cast<float>();
   } else {  // C - l0 I of rank < 2 (two or three equal eigenvalues): any vector will do
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
     es.computeDirect(c);
     fit.normal = es.eigenvectors().col(0).cast<float>().normalized();
   }

@@ -57,7 +57,12 @@ void AccumulateWithinRadiusSse2(const CoordSpan* spans, int num_spans, float qx,
 bool AccumulateWithinRadiusAvx2(const CoordSpan* spans, int num_spans, float qx, float qy, float qz,
                                 float r2, NeighbourMoments* m);
 
-// Closed-form 3x3 eigen decomposition of the neighbourhood covariance.
+// The neighbourhood covariance's eigenvalues (Newton's method on its characteristic
+// polynomial) and the normal from the kernel of C - lmin I.
 PlaneFit FitPlane(const NeighbourMoments& m);
+
+// The eigenvalue solver on its own (tests): ascending eigenvalues of a symmetric positive
+// semi-definite matrix.
+Eigen::Vector3d SymmetricPsdEigenvaluesForTest(const Eigen::Matrix3d& c);
 
 }  // namespace whiteout::lidar::internal

@@ -2,7 +2,9 @@
 
 #include <doctest/doctest.h>
 
+#include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -64,6 +66,65 @@ TEST_CASE("a repeated smallest eigenvalue still gives a unit normal orthogonal t
   CHECK(f.score > 0.98f);
   CHECK(f.normal.norm() == doctest::Approx(1.0f).epsilon(1e-5));
   CHECK(std::abs(f.normal.x()) < 1e-4f);
+}
+
+TEST_CASE("the eigenvalues match Eigen's iterative solver on planes, lines, blobs and repeated roots") {
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int checked = 0;
+  for (int k = 0; k < 20000; ++k) {
+    // C = Q diag(l) Q^T with spreads from an exact plane (lmin 0) to a sphere.
+    const Eigen::Matrix3d Q = Eigen::Quaterniond(Eigen::Vector4d(u(rng), u(rng), u(rng), u(rng)).normalized())
+                                  .toRotationMatrix();
+    const double scale = std::pow(10.0, 2.0 * u(rng));
+    Eigen::Vector3d l(1.0, std::pow(10.0, 3.0 * (u(rng) - 1.0) / 2.0), std::pow(10.0, 8.0 * (u(rng) - 1.0) / 2.0));
+    if (k % 7 == 0) l(2) = 0.0;       // an exact plane
+    if (k % 11 == 0) l(1) = l(2);     // a line: two equal small ones
+    if (k % 13 == 0) l(1) = l(0);     // a disc: two equal large ones
+    if (k % 17 == 0) l = Eigen::Vector3d::Ones();  // a sphere
+    const Eigen::Matrix3d C = scale * Q * l.asDiagonal() * Q.transpose();
+    const Eigen::Vector3d want = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(C).eigenvalues();
+    const Eigen::Vector3d got = SymmetricPsdEigenvaluesForTest(C);
+    CAPTURE(k);
+    CHECK(got(0) <= got(1));
+    CHECK(got(1) <= got(2));
+    // A simple lmin (the normal's) to 1e-9 of lmax; repeated roots, ill-conditioned in the
+    // polynomial, to 1e-5 (a triple one) of lmax: the score and spread need 1e-4.
+    const bool separated = want(1) - want(0) > 1e-3 * want(2);
+    CHECK(std::abs(got(0) - want(0)) <= (separated ? 1e-9 : 1e-5) * want(2));
+    for (int i = 1; i < 3; ++i) CHECK(std::abs(got(i) - want(i)) <= 1e-5 * want(2));
+    ++checked;
+  }
+  CHECK(checked == 20000);
+}
+
+TEST_CASE("plane fits of sampled neighbourhoods agree with the full eigen decomposition") {
+  std::mt19937 rng(10);
+  std::uniform_real_distribution<float> u(-0.5f, 0.5f);
+  for (int k = 0; k < 300; ++k) {
+    const float thickness = std::pow(10.0f, -3.0f + 3.0f * (u(rng) + 0.5f));  // 1 mm to 1 m
+    const Eigen::Matrix3f Q = Eigen::Quaternionf(Eigen::Vector4f(u(rng), u(rng), u(rng), u(rng)).normalized())
+                                  .toRotationMatrix();
+    NeighbourMoments m;
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 200; ++i) {
+      const Eigen::Vector3f p = Q * Eigen::Vector3f(u(rng), 0.6f * u(rng), thickness * u(rng));
+      m.Add(p.x(), p.y(), p.z());
+      pts.push_back(p.cast<double>());
+      mean += p.cast<double>();
+    }
+    mean /= double(pts.size());
+    for (const auto& p : pts) sum += (p - mean) * (p - mean).transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(sum / double(pts.size()));
+    const PlaneFit f = FitPlane(m);
+    CAPTURE(thickness);
+    const Eigen::Vector3d l = es.eigenvalues();
+    CHECK(f.score == doctest::Approx(1.0 - l(0) / l(2)).epsilon(1e-4));
+    CHECK(f.spread == doctest::Approx(l(1) / l(2)).epsilon(1e-4));
+    CHECK(std::abs(f.normal.cast<double>().dot(es.eigenvectors().col(0))) > 1.0 - 1e-4);
+  }
 }
 
 TEST_CASE("too few or coincident points are degenerate (score 0)") {
