@@ -62,6 +62,38 @@ void KdTree::Search(int32_t node, const Eigen::Vector3f& q, Neighbor* best) cons
   if (diff * diff <= best->distance_sq_m2) Search(far, q, best);
 }
 
+void KdTree::SearchTwo(int32_t node, const Eigen::Vector3f& q, TwoNearest* best) const {
+  const Node& n = nodes_[node];
+  if (n.axis < 0) {
+    for (int32_t i = n.begin; i < n.end; ++i) {
+      const float d2 = (points_[i].position - q).squaredNorm();
+      if (d2 < best->second_sq_m2) {
+        if (d2 < best->first_sq_m2 || best->first == nullptr) {
+          if (best->first != nullptr) best->second_sq_m2 = best->first_sq_m2;
+          best->first_sq_m2 = d2;
+          best->first = &points_[i];
+        } else {
+          best->second_sq_m2 = d2;
+        }
+      }
+    }
+    return;
+  }
+  const float diff = q[n.axis] - n.split;
+  const int32_t near = diff < 0.0f ? n.left : n.right;
+  const int32_t far = diff < 0.0f ? n.right : n.left;
+  SearchTwo(near, q, best);
+  if (diff * diff < best->second_sq_m2) SearchTwo(far, q, best);
+}
+
+KdTree::TwoNearest KdTree::NearestTwo(const Eigen::Vector3f& q, float radius_m) const {
+  TwoNearest best;
+  best.first_sq_m2 = best.second_sq_m2 = radius_m * radius_m;
+  if (!nodes_.empty()) SearchTwo(0, q, &best);
+  if (best.first == nullptr) best.first_sq_m2 = best.second_sq_m2;
+  return best;
+}
+
 KdTree::Neighbor KdTree::Nearest(const Eigen::Vector3f& q, float max_distance_m) const {
   Neighbor best;
   if (nodes_.empty()) return best;

@@ -26,6 +26,13 @@ class KdTree {
   bool empty() const { return points_.empty(); }
   // The closest point with distance <= max_distance_m (ties: either).
   Neighbor Nearest(const Eigen::Vector3f& q, float max_distance_m) const;
+  // The closest two within radius_m: `first` (nullptr when none) and the squared distances
+  // of the first and the second (radius_m^2 where there is none).
+  struct TwoNearest {
+    const MapPoint* first = nullptr;
+    float first_sq_m2 = 0.0f, second_sq_m2 = 0.0f;
+  };
+  TwoNearest NearestTwo(const Eigen::Vector3f& q, float radius_m) const;
 
  private:
   struct Node {
@@ -36,6 +43,7 @@ class KdTree {
   };
   int32_t Build(int32_t begin, int32_t end);
   void Search(int32_t node, const Eigen::Vector3f& q, Neighbor* best) const;
+  void SearchTwo(int32_t node, const Eigen::Vector3f& q, TwoNearest* best) const;
 
   std::vector<MapPoint> points_;  // reordered by the build
   std::vector<Node> nodes_;

@@ -2,6 +2,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <random>
 
 namespace whiteout::cloud {
@@ -44,6 +45,34 @@ TEST_CASE("the k-d tree finds the same nearest point within the distance as a br
       if (want.point == nullptr) continue;
       CHECK(got.distance_sq_m2 == want.distance_sq_m2);
       CHECK((got.point->position - q).squaredNorm() == want.distance_sq_m2);
+    }
+  }
+}
+
+TEST_CASE("the two nearest within a radius are those a brute-force scan finds") {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(-10.0f, 10.0f);
+  for (int n : {0, 1, 2, 9, 3000}) {
+    std::vector<MapPoint> pts(n);
+    for (int i = 0; i < n; ++i) pts[i].position = Eigen::Vector3f(u(rng), u(rng), 0.1f * u(rng));
+    const KdTree tree(pts);
+    for (int k = 0; k < 1000; ++k) {
+      const Eigen::Vector3f q(u(rng), u(rng), 0.1f * u(rng));
+      const float r = k % 2 ? 0.55f : 4.0f;
+      std::vector<float> d2;
+      for (const MapPoint& p : pts) d2.push_back((p.position - q).squaredNorm());
+      std::sort(d2.begin(), d2.end());
+      const auto got = tree.NearestTwo(q, r);
+      if (d2.empty() || d2[0] >= r * r) {
+        CHECK(got.first == nullptr);
+        CHECK(got.first_sq_m2 == r * r);
+        CHECK(got.second_sq_m2 == r * r);
+        continue;
+      }
+      REQUIRE(got.first != nullptr);
+      CHECK(got.first_sq_m2 == d2[0]);
+      CHECK((got.first->position - q).squaredNorm() == d2[0]);
+      CHECK(got.second_sq_m2 == (d2.size() > 1 && d2[1] < r * r ? d2[1] : r * r));
     }
   }
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/LU>
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <string>
 
@@ -21,6 +22,16 @@ using geometry::Vector6d;
 constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 using Accumulator = RigidMatchSums;
+
+// A source point's last search (RegisterScans, pair_reuse_margin_m).
+struct LastSearch {
+  Eigen::Vector3f at;                     // where the point was
+  const cloud::MapPoint* first = nullptr;  // its nearest target point then, if any
+  float first_m = 0.0f, second_m = -1.0f;  // their distances; second_m < 0: no search yet
+};
+
+// Distances are compared with this much to spare for rounding.
+constexpr float kReuseSlackM = 1e-5f;
 
 // The target's points with normals in a k-d tree: built once, queried by every source
 // point in every iteration of every level.
@@ -75,29 +86,59 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
   tbb::task_arena arena(std::max(1, config.num_threads));
   const cloud::KdTree map = BuildTargetTree(target);
   if (map.empty()) return Error{"registration: the target has no points with normals"};
+  if (!(config.pair_reuse_margin_m >= 0.0)) return Error{"registration: pair_reuse_margin_m must be >= 0"};
+  std::vector<LastSearch> last;
   for (size_t level = 0; level < config.max_pairing_dist_m.size(); ++level) {
     const double dist = config.max_pairing_dist_m[level];
     const float max_pair = static_cast<float>(dist);
     const bool last_level = level + 1 == config.max_pairing_dist_m.size();
     const size_t stride = last_level ? 1 : size_t(config.coarse_source_stride);
     const size_t used = (src.size() + stride - 1) / stride;
+    const bool reuse = config.pair_reuse_margin_m > 0.0;
+    const float margin = static_cast<float>(config.pair_reuse_margin_m), max_pair2 = max_pair * max_pair;
+    if (reuse) last.assign(used, LastSearch{});
+    // The target point source point jj at p pairs with: the tree's nearest within max_pair.
+    auto pair_of = [&](size_t jj, const Eigen::Vector3f& p, size_t* searches) -> const cloud::MapPoint* {
+      if (!reuse) {
+        ++*searches;
+        return map.Nearest(p, max_pair).point;
+      }
+      LastSearch& s = last[jj];
+      if (s.second_m >= 0.0f) {
+        const float moved = (p - s.at).norm();
+        if (s.first != nullptr) {
+          // The old nearest is within first_m + moved, every other point beyond
+          // second_m - moved.
+          if (s.first_m + moved < s.second_m - moved - kReuseSlackM)
+            return (s.first->position - p).squaredNorm() <= max_pair2 ? s.first : nullptr;
+        } else if (moved < margin - kReuseSlackM) {
+          return nullptr;  // nothing was within max_pair + margin
+        }
+      }
+      ++*searches;
+      const auto two = map.NearestTwo(p, max_pair + margin);
+      s = {p, two.first, std::sqrt(two.first_sq_m2), std::sqrt(two.second_sq_m2)};
+      return two.first != nullptr && two.first_sq_m2 <= max_pair2 ? two.first : nullptr;
+    };
     result.converged = false;
     for (int iter = 0; iter < config.max_iterations_per_level; ++iter) {
       const Eigen::Matrix3d R = T.Rotation().Matrix();
       const Eigen::Vector3d t = T.Translation();
       Accumulator acc;
+      std::atomic<size_t> searches{0};
       arena.execute([&] {
         // Fixed chunks in a fixed tree: the same answer whatever the thread count.
         acc = tbb::parallel_deterministic_reduce(
             tbb::blocked_range<size_t>(0, used, 1024), Accumulator{},
             [&](const tbb::blocked_range<size_t>& range, Accumulator a) {
+              size_t chunk_searches = 0;
               for (size_t jj = range.begin(); jj != range.end(); ++jj) {
                 const size_t j = jj * stride;
                 const Eigen::Vector3d p = R * src[j] + t;
-                const auto nn = map.Nearest(p.cast<float>(), max_pair);
-                if (nn.point == nullptr) continue;
-                const Eigen::Vector3d e = nn.point->position.cast<double>() - p;
-                const Eigen::Vector3d n = nn.point->normal.cast<double>();
+                const cloud::MapPoint* nn = pair_of(jj, p.cast<float>(), &chunk_searches);
+                if (nn == nullptr) continue;
+                const Eigen::Vector3d e = nn->position.cast<double>() - p;
+                const Eigen::Vector3d n = nn->normal.cast<double>();
                 // e = q - Exp(d) T s  =>  de/dd = [-I, (Tp)^].
                 Eigen::Matrix<double, 3, 6> J;
                 J.leftCols<3>() = -Eigen::Matrix3d::Identity();
@@ -137,12 +178,13 @@ Result<ScanRegistrationResult> RegisterScans(const ScanRegistrationConfig& confi
                 ++a.matched;
                 a.sq_dist += e.squaredNorm();
               }
+              searches.fetch_add(chunk_searches, std::memory_order_relaxed);
               return a;
             },
             [](Accumulator a, const Accumulator& b) { return a += b; });
       });
       result.num_matched = acc.matched;
-      result.num_searches += used;
+      result.num_searches += searches.load();
       if (acc.matched < config.min_matched_points)
         return Error{"registration: only " + std::to_string(acc.matched) + " of " +
                      std::to_string(used) + " source points lie within " +

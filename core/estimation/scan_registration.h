@@ -39,6 +39,12 @@ struct ScanRegistrationConfig {
   // Levels before the last pair every this-th source point only: they bring the pose
   // within the last level's pairing distance, which then uses every point. >= 1.
   int coarse_source_stride = 1;
+  // Pairs kept while they provably stay the tree's: each search also finds the second
+  // nearest target point (within the pairing distance plus this margin), and while a source
+  // point has moved less than half the gap between the two since, its nearest is the same
+  // (and with no target point within distance + margin, none pairs while it moved less than
+  // the margin). The same pairs as searching every iteration; 0: search every iteration.
+  double pair_reuse_margin_m = 0.05;
   int num_threads = 1;
   size_t min_matched_points = 10;
 };
@@ -46,7 +52,7 @@ struct ScanRegistrationConfig {
 struct ScanRegistrationResult {
   geometry::SE3 T_ts;  // maps source points into the target frame
   int iterations = 0;  // over all levels
-  size_t num_searches = 0;  // nearest-neighbour searches, over all levels
+  size_t num_searches = 0;  // k-d tree searches over all levels (kept pairs not counted)
   bool converged = false;  // at the last level
   size_t num_source = 0;
   size_t num_matched = 0;  // last iteration

@@ -71,6 +71,29 @@ TEST_CASE("the same answer with one thread and with four") {
   CHECK(one->T_ts.Matrix() == four->T_ts.Matrix());
 }
 
+TEST_CASE("pairs kept while they provably stay the tree's: the same answer in fewer searches") {
+  const Pair p = MakePair();
+  for (const auto cost : {RegistrationCost::kPointToPlane, RegistrationCost::kPlaneToPlane}) {
+    CAPTURE(static_cast<int>(cost));
+    ScanRegistrationConfig cfg;
+    cfg.cost = cost;
+    cfg.pair_reuse_margin_m = 0.0;
+    const auto every = RegisterScans(cfg, p.source, p.target, p.init);
+    REQUIRE(every.ok());
+    for (const double margin : {0.05, 0.3, 1e-4}) {
+      CAPTURE(margin);
+      cfg.pair_reuse_margin_m = margin;
+      const auto kept = RegisterScans(cfg, p.source, p.target, p.init);
+      REQUIRE(kept.ok());
+      CHECK(kept->iterations == every->iterations);
+      CHECK(kept->num_matched == every->num_matched);
+      CHECK(kept->T_ts.Matrix() == every->T_ts.Matrix());
+      MESSAGE("searches ", kept->num_searches, " of ", every->num_searches);
+      CHECK(kept->num_searches < every->num_searches);
+    }
+  }
+}
+
 TEST_CASE("coarse levels on a third of the source end where all of it does, in fewer pair searches") {
   const Pair p = MakePair();
   for (const auto cost : {RegistrationCost::kPointToPlane, RegistrationCost::kPlaneToPlane}) {
