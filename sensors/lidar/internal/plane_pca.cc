@@ -194,7 +194,8 @@ Eigen::Vector3d SymmetricPsdEigenvalues(const Eigen::Matrix3d& c) {
       const double dp = (-3.0 * x + 2.0 * c2) * x - c1;
       if (!(dp < 0.0)) break;
       const double step = -p / dp;
-      if (!(step > 1e-15 * c2)) break;
+      // Quadratic convergence: after a step this small the error left is its square.
+      if (!(step > 1e-10 * c2)) break;
       x += step;
     }
     ok = x <= c2 / 3.0;
