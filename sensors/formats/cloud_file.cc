@@ -189,7 +189,13 @@ Status ReadBinaryRecords(const std::filesystem::path& path, std::string_view bod
     for (int k = 0; k < 3; ++k) v[k] = Load(rec + l.xyz[k].offset, l.xyz[k].type);
     if (l.has_normals())
       for (int k = 0; k < 3; ++k) v[3 + k] = Load(rec + l.normal[k].offset, l.normal[k].type);
-    if (auto s = Store(path, what, i, v, l.has_normals(), drop_nan, out); !s.ok()) return s;
+    // The common case inline; Store says what is wrong with a non-finite point.
+    if (std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2])) {
+      out->points.emplace_back(v[0], v[1], v[2]);
+      if (l.has_normals()) out->normals.emplace_back(v[3], v[4], v[5]);
+    } else if (auto s = Store(path, what, i, v, l.has_normals(), drop_nan, out); !s.ok()) {
+      return s;
+    }
   }
   return Ok{};
 }
