@@ -25,6 +25,24 @@ VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
   Rehash(1024);
 }
 
+int VoxelHashMap::FullestVoxel(double voxel_size_m, std::span<const Eigen::Vector3f> positions) {
+  VoxelHashMap keys(VoxelHashMapConfig{voxel_size_m, 1, 0.0});  // KeyOf and Hash as Add has them
+  size_t num_slots = 16;
+  while (num_slots < 2 * positions.size()) num_slots <<= 1;
+  std::vector<Slot> slots(num_slots, Slot{{0, 0, 0}, -1});  // block: the count here
+  const size_t mask = num_slots - 1;
+  int fullest = 0;
+  for (const Eigen::Vector3f& p : positions) {
+    if (!Indexable(p)) continue;
+    const Key k = keys.KeyOf(p);
+    size_t i = Hash(k) & mask;
+    while (slots[i].block >= 0 && !(slots[i].key == k)) i = (i + 1) & mask;
+    if (slots[i].block < 0) slots[i] = Slot{k, 0};
+    fullest = std::max(fullest, ++slots[i].block);
+  }
+  return fullest;
+}
+
 void VoxelHashMap::Reserve(size_t num_voxels) {
   const size_t cap = static_cast<size_t>(config_.max_points_per_voxel);
   points_.reserve(num_voxels * cap);

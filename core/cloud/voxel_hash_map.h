@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <span>
 #include <vector>
 
 namespace whiteout::cloud {
@@ -42,6 +43,11 @@ class VoxelHashMap {
   bool Add(const MapPoint& p);
   // Drops every voxel whose centre is farther than max_distance_m from center.
   void RemoveFarPoints(const Eigen::Vector3d& center, double max_distance_m);
+
+  // The most of `positions` that any one voxel of voxel_size_m receives (those Add would
+  // store): a map built once from a known set sizes its blocks to that instead of to a cap
+  // (every block is allocated whole).
+  static int FullestVoxel(double voxel_size_m, std::span<const Eigen::Vector3f> positions);
 
   size_t NumPoints() const { return num_points_; }
   size_t NumVoxels() const { return counts_.size(); }

@@ -85,6 +85,30 @@ TEST_CASE("voxels cap their point count and enforce the minimum spacing") {
   CHECK(map.NumVoxels() == 2);
 }
 
+TEST_CASE("the fullest voxel of a point set is the most points Add stores in one voxel") {
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<float> u(-3.0f, 3.0f);
+  for (const double voxel : {0.5, 1.0, 2.0}) {
+    std::vector<Eigen::Vector3f> positions;
+    for (int i = 0; i < 3000; ++i) positions.emplace_back(u(rng), u(rng), 0.3f * u(rng));
+    positions.emplace_back(std::numeric_limits<float>::quiet_NaN(), 0.0f, 0.0f);  // not indexable
+    const int fullest = VoxelHashMap::FullestVoxel(voxel, positions);
+    CAPTURE(voxel);
+    // With that cap every point is stored; with one less, some voxel turns one away.
+    VoxelHashMap exact(VoxelHashMapConfig{voxel, fullest, 0.0}), short_one(VoxelHashMapConfig{voxel, fullest - 1, 0.0});
+    size_t stored = 0, stored_short = 0;
+    for (const auto& p : positions) {
+      MapPoint m;
+      m.position = p;
+      stored += exact.Add(m);
+      stored_short += short_one.Add(m);
+    }
+    CHECK(stored == positions.size() - 1);
+    CHECK(stored_short < stored);
+  }
+  CHECK(VoxelHashMap::FullestVoxel(1.0, {}) == 0);
+}
+
 TEST_CASE("non-finite or absurd points are neither stored nor queried") {
   VoxelHashMap map({1.0, 4, 0.0});
   const float nan = std::numeric_limits<float>::quiet_NaN();

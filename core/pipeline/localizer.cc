@@ -252,8 +252,13 @@ constexpr double kSameWideResultRad = 0.1 * 3.14159265358979323846 / 180.0;
 
 std::unique_ptr<cloud::VoxelHashMap> MakeGrid(const cloud::PointCloud& points, double voxel_m,
                                               double min_spacing_m = 0.0) {
-  auto grid = std::make_unique<cloud::VoxelHashMap>(
-      cloud::VoxelHashMapConfig{voxel_m, kMaxPointsPerCell, min_spacing_m});
+  // Blocks as large as the fullest voxel needs: every voxel's block is allocated whole, and
+  // at the cap a lidar submap's 5,000 1 m voxels (~6 points each) zeroed 53 MB a grid.
+  std::vector<Eigen::Vector3f> positions;
+  positions.reserve(points.size());
+  for (const cloud::CloudPoint& p : points.points) positions.push_back(p.position);
+  const int fullest = std::clamp(cloud::VoxelHashMap::FullestVoxel(voxel_m, positions), 1, kMaxPointsPerCell);
+  auto grid = std::make_unique<cloud::VoxelHashMap>(cloud::VoxelHashMapConfig{voxel_m, fullest, min_spacing_m});
   for (const cloud::CloudPoint& p : points.points) {
     cloud::MapPoint mp;
     mp.position = p.position;
