@@ -26,10 +26,13 @@ LocalizationConfig Common() {
   c.max_vertex_distance_m = 20.0;
   // Lost after 2 s without a localization (20 lidar sweeps, 8 radar scans): search again.
   c.lost_after_s = 2.0;
-  // ... and 5 m driven since: at the paper's worst odometry drift (radar, 2.0 % of the
-  // distance) 5 m moves the dead-reckoned prior 0.1 m, a third of lidar tracking's 0.3 m
-  // plane gate, so the tracking prior still holds; at >= 2.5 m/s the 2 s come first.
-  c.lost_after_m = 5.0;
+  // Time alone (lost_after_m 0), not also 5 m driven: on the realism world's 1 km repeat a
+  // distance rule kept tracking through a 39 s queue at the lights (1295 -> 1729 of 1829
+  // scans localized), but in the open turn after it tracking accepted results drifting 0.5 m
+  // in their weak direction, and the search they then biased confirmed a place 0.72 m off
+  // for 5 s at 0.075 m reported (one of two draws): a confident wrong answer, where losing
+  // the map after 2 s says so.
+  c.lost_after_m = 0.0;
   // Degenerate: the points cannot pin the weakest horizontal direction to 0.5 m (1 sigma),
   // so the answer there is the prior's. On the 150 m simulated repeat the weakest 1-sigma
   // reached 0.064 m (lidar-to-lidar), 0.058 m (radar-to-radar), 0.20 m (radar-to-lidar).

@@ -65,9 +65,9 @@ struct LocalizationConfig {
   // max_search_offsets steps each way).
   double lost_after_s = std::numeric_limits<double>::infinity();
   // ... and after driving this far since the last localization (odometry path length; 0:
-  // time alone), unless a result since then disagreed with the prior. A robot standing in a
-  // queue whose scans cannot be localized has not lost the map: its odometry says where it
-  // is as well as it did at the last localization.
+  // time alone), unless a result since then disagreed with the prior: a robot standing in a
+  // queue whose scans cannot be localized keeps its prior (not the pipelines' default: see
+  // Common() in localizer.cc).
   double lost_after_m = 0.0;
   int max_search_offsets = 15;
   // Before the first localization and after the sensor fell silent (max_scan_gap_s), also

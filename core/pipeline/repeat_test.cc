@@ -142,7 +142,6 @@ TEST_CASE("after the sensor falls silent the repeat is lost, then searches and l
   const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
   LocalizationConfig config = LocalizationConfig::LidarToLidar();
   config.lost_after_s = 0.25;
-  config.lost_after_m = 0.0;  // lost on time alone
   auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
   REQUIRE(repeat.ok());
   for (size_t i = 0; i < live.scans.size(); ++i) {
@@ -180,7 +179,6 @@ TEST_CASE("a map edge wrong beyond its covariance: the repeat is lost, then loca
   const auto live = LidarYardDrive(16, -11.9, -2.6, 0.1, 5.5, 0.1, 1'700'000'000'000'000);
   LocalizationConfig config = LocalizationConfig::LidarToLidar();
   config.lost_after_s = 0.25;
-  config.lost_after_m = 1.0;  // the 2 s and 5 m scaled to the short drive (0.25 s: 1.4 m)
   auto repeat = Repeat::Create(OdometryConfig::Lidar(), config, t.map, {"lidar", live.T_robot_sensor});
   REQUIRE(repeat.ok());
   int lost = 0, wrong_localized = 0;
