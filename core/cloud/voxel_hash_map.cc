@@ -26,7 +26,7 @@ VoxelHashMap::VoxelHashMap(const VoxelHashMapConfig& config)
 }
 
 int VoxelHashMap::FullestVoxel(double voxel_size_m, std::span<const Eigen::Vector3f> positions) {
-  VoxelHashMap keys(VoxelHashMapConfig{voxel_size_m, 1, 0.0});  // KeyOf and Hash as Add has them
+  const float inv_voxel = static_cast<float>(1.0 / voxel_size_m);  // as the constructor has it
   size_t num_slots = 16;
   while (num_slots < 2 * positions.size()) num_slots <<= 1;
   std::vector<Slot> slots(num_slots, Slot{{0, 0, 0}, -1});  // block: the count here
@@ -34,7 +34,7 @@ int VoxelHashMap::FullestVoxel(double voxel_size_m, std::span<const Eigen::Vecto
   int fullest = 0;
   for (const Eigen::Vector3f& p : positions) {
     if (!Indexable(p)) continue;
-    const Key k = keys.KeyOf(p);
+    const Key k = KeyAt(p, inv_voxel);
     size_t i = Hash(k) & mask;
     while (slots[i].block >= 0 && !(slots[i].key == k)) i = (i + 1) & mask;
     if (slots[i].block < 0) slots[i] = Slot{k, 0};
@@ -71,8 +71,8 @@ inline int32_t FloorToInt(float v) {
 }
 }  // namespace
 
-VoxelHashMap::Key VoxelHashMap::KeyOf(const Eigen::Vector3f& p) const {
-  return {FloorToInt(p.x() * inv_voxel_), FloorToInt(p.y() * inv_voxel_), FloorToInt(p.z() * inv_voxel_)};
+VoxelHashMap::Key VoxelHashMap::KeyAt(const Eigen::Vector3f& p, float inv_voxel) {
+  return {FloorToInt(p.x() * inv_voxel), FloorToInt(p.y() * inv_voxel), FloorToInt(p.z() * inv_voxel)};
 }
 
 int32_t VoxelHashMap::FindOrInsert(const Key& k) {

@@ -74,7 +74,8 @@ class VoxelHashMap {
     int32_t block = -1;  // -1: empty
   };
 
-  Key KeyOf(const Eigen::Vector3f& p) const;
+  Key KeyOf(const Eigen::Vector3f& p) const { return KeyAt(p, inv_voxel_); }
+  static Key KeyAt(const Eigen::Vector3f& p, float inv_voxel);
   static uint64_t Hash(const Key& k) {
     // Teschner et al. spatial hash of the 2 x 2 x 2 block the voxel is in, then a
     // multiplicative mix so low bits are usable; the voxel's place in its block picks one
