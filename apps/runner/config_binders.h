@@ -144,6 +144,7 @@ void BindFields(V& v, pipeline::LocalizationConfig& c) {
   v("initial_max_planar_dist_m", c.initial_gates.max_planar_dist_m);
   v("initial_offsets", c.initial_offsets);
   v("initial_offset_step_m", c.initial_offset_step_m);
+  v("search_lateral_starts", c.search_lateral_starts);
   std::string experience = pipeline::ExperienceName(c.experience);
   v("experience", experience);
   if (!pipeline::ParseExperienceName(experience, &c.experience))

@@ -47,6 +47,14 @@ LocalizationConfig Common() {
   // found basins 0.99 m apart, 89.5 % and 89.0 % matched, kept the wrong one and tracking
   // held it for 26 s: 0.233 m longitudinal RMSE. With 0.5 m its first 60 scans: 0.0075 m.)
   c.ambiguity_distance_m = 0.5;  // (the struct's default too)
+  // Across the heading too, at +-0.5 and +-1 m from the best start (the on-route prior's
+  // lateral 1-sigma): on the realism world's 1 km lidar repeat (the no-mixed-pixels draw) the
+  // search after a loss composed its prior over a teach edge 2.1 deg wrong, every start along
+  // the heading converged 0.6-1.6 m to the side, and the best, confirmed across scans,
+  // matched 25-45 % of its upright structure where the truth matched 93-98 %; tracking held
+  // it 0.44-0.76 m off for 7 s (lateral RMSE 0.1380 m). With these starts the search found
+  // the truth (0.0269 m, 1731 instead of 1724 of 1829 scans localized).
+  c.search_lateral_starts = 2;
   return c;
 }
 
@@ -166,9 +174,9 @@ Status ValidateLocalizationConfig(const LocalizationConfig& c) {
   if (!(c.min_matched_fraction >= 0.0 && c.min_matched_fraction <= 1.0))
     return Error{"localization.min_matched_fraction must lie in [0, 1]"};
   if (c.initial_offsets < 0 || c.max_search_offsets < 0 || c.search_vertices < 0 ||
-      c.search_vertices_per_scan < 0)
-    return Error{"localization.initial_offsets, max_search_offsets, search_vertices and "
-                 "search_vertices_per_scan must be >= 0"};
+      c.search_vertices_per_scan < 0 || c.search_lateral_starts < 0)
+    return Error{"localization.initial_offsets, max_search_offsets, search_vertices, "
+                 "search_vertices_per_scan and search_lateral_starts must be >= 0"};
   if (!(c.chain_min_matched_fraction >= 0.0 && c.chain_min_matched_fraction <= 1.0))
     return Error{"localization.chain_min_matched_fraction must lie in [0, 1]"};
   if (!(c.search_score_gate_m >= 0.0) || !std::isfinite(c.search_score_gate_m))
@@ -546,21 +554,20 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
     // Wide results already refined: starts that the wide stage brought to the same pose end
     // in the same fine result, so it is computed once.
     std::vector<std::pair<SE3, std::pair<Eigen::Vector2d, double>>> refined;
-    for (int k = -search_offsets; k <= search_offsets; ++k) {
-      const SE3 shift(geometry::SO3(), Eigen::Vector3d(k * lc.initial_offset_step_m, 0, 0));
+    auto try_start = [&](const SE3& T_start) {
       // The wide stage only brings the start into the fine stage's basin.
-      auto wide = Solve(wide_icp_, target, T_mr_check.T * shift, pose_prior, false);
-      if (!wide.ok()) continue;
+      auto wide = Solve(wide_icp_, target, T_start, pose_prior, false);
+      if (!wide.ok()) return;
       const auto same = std::find_if(refined.begin(), refined.end(), [&](const auto& r) {
         const geometry::Vector6d d = (wide->T_ts * r.first.Inverse()).Log();
         return d.head<3>().norm() < kSameWideResultM && d.tail<3>().norm() < kSameWideResultRad;
       });
       if (same != refined.end()) {
         converged.push_back(same->second);
-        continue;
+        return;
       }
       auto fine = Solve(lc.icp, regular, wide->T_ts, pose_prior, true);
-      if (!fine.ok()) continue;
+      if (!fine.ok()) return;
       const double score = SearchScore(*fine, regular);
       converged.emplace_back(fine->T_ts.Translation().head<2>(), score);
       refined.emplace_back(wide->T_ts, converged.back());
@@ -568,6 +575,14 @@ Localization Localizer::Match(const cloud::PointCloud& scan_r, map::VertexId m,
         solved = std::move(fine);
         out.search_score = score;
       }
+    };
+    for (int k = -search_offsets; k <= search_offsets; ++k)
+      try_start(T_mr_check.T * SE3(geometry::SO3(), Eigen::Vector3d(k * lc.initial_offset_step_m, 0, 0)));
+    if (solved.ok()) {
+      const SE3 best = solved->T_ts;
+      for (int j = 1; j <= lc.search_lateral_starts; ++j)
+        for (const int side : {-1, 1})
+          try_start(best * SE3(geometry::SO3(), Eigen::Vector3d(0, side * j * lc.ambiguity_distance_m, 0)));
     }
     if (solved.ok()) {
       const Eigen::Vector2d at = solved->T_ts.Translation().head<2>();

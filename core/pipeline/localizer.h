@@ -49,6 +49,11 @@ struct LocalizationConfig {
   estimation::AssociationGates initial_gates{3.0, 1.0};
   int initial_offsets = 3;             // starts at 0, +-1, ..., +-3 steps along the heading
   double initial_offset_step_m = 1.0;
+  // Then starts across the heading from the best of those, at +-1, ..., +-this many steps of
+  // ambiguity_distance_m (0: none): the starts along the heading all share the prior's heading
+  // and lateral offset, and a prior composed over a wrongly taught edge can hold both beyond
+  // the basin of the right pose.
+  int search_lateral_starts = 0;
   // Acceptance beyond the matched fraction. Degenerate: the measurements alone (prior
   // excluded) pin the weakest horizontal direction of the pose no better than this 1-sigma.
   double max_weakest_sigma_m = std::numeric_limits<double>::infinity();

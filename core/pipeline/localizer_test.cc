@@ -328,5 +328,59 @@ TEST_CASE("radar-to-radar: parked cars moved since the teach do not pull the pos
   CHECK_FALSE(Localizer::Create(bad, street, radar).ok());
 }
 
+// A street lined by parallel fences 1.5 m apart each side (y = +-6 ... +-10.5), with three
+// poles: shifted across the road by one fence spacing, all but the outermost fence on each
+// side still line up. From a prior that shifted, every start along the heading ends there.
+cloud::PointCloud FencedStreet() {
+  cloud::PointCloud c;
+  const auto add = [&c](double x, double y) {
+    cloud::CloudPoint p;
+    p.position = Eigen::Vector3f(static_cast<float>(x), static_cast<float>(y), 0.f);
+    c.points.push_back(p);
+  };
+  for (double x = -40.0; x <= 40.0; x += 0.5)
+    for (double y = 6.0; y <= 10.6; y += 1.5) {
+      add(x, y);
+      add(x + 0.25, -y);
+    }
+  for (const auto& [px, py] : {std::pair{-20.0, 3.0}, {5.0, -3.5}, {25.0, 4.0}})
+    for (int k = 0; k < 12; ++k) add(px + 0.15 * std::cos(0.5 * k), py + 0.15 * std::sin(0.5 * k));
+  return c;
+}
+
+TEST_CASE("a search also starts across the heading from its best (search_lateral_starts)") {
+  map::PoseGraph street;
+  const map::MapSensor radar{"radar", SE3()};
+  street.SetSensor(radar);
+  street.AddVertex(map::kTeachRun, 0, FencedStreet());
+  const cloud::PointCloud live = FencedStreet();  // the robot at the vertex
+  // The prior puts the robot one fence spacing to the left (T_mr's y = +1.5 m).
+  const SE3 T_rm_prior = SE3(geometry::SO3(), Eigen::Vector3d(0.0, 1.5, 0.0)).Inverse();
+  const auto search = [&](int lateral_starts) {
+    LocalizationConfig config = LocalizationConfig::RadarToRadar();
+    config.search_lateral_starts = lateral_starts;
+    auto localizer = Localizer::Create(config, street, radar);
+    REQUIRE(localizer.ok());
+    return localizer->Localize(live, 0, Prior(T_rm_prior, 1.0, 0.05), true, 2);
+  };
+  const Localization along_only = search(0);
+  const Localization across = search(2);
+  const double along_only_m = along_only.T_rm.T.Inverse().Translation().head<2>().norm();
+  const double across_m = across.T_rm.T.Inverse().Translation().head<2>().norm();
+  CAPTURE(along_only_m);
+  CAPTURE(across_m);
+  CAPTURE(along_only.search_score);
+  CAPTURE(across.search_score);
+  CHECK(along_only_m > 1.0);  // the shifted place: the outer fences and the poles unmatched
+  REQUIRE_MESSAGE(across.localized(), across.reason);
+  CHECK(across_m < 0.1);
+  CHECK(across.search_score > along_only.search_score + 0.1);
+  // The shifted place is the rival the ambiguity test compared, 1.5 m away.
+  CHECK(across.rival_distance_m == doctest::Approx(1.5).epsilon(0.1));
+  LocalizationConfig bad = LocalizationConfig::RadarToRadar();
+  bad.search_lateral_starts = -1;
+  CHECK_FALSE(Localizer::Create(bad, street, radar).ok());
+}
+
 }  // namespace
 }  // namespace whiteout::pipeline
