@@ -22,6 +22,7 @@ void BindFields(V& v, lidar::LidarPreprocessConfig& c) {
   v("min_neighbours", c.min_neighbours);
   v("min_score", c.min_score);
   v("max_points", c.max_points);
+  v("cap_by_orientation", c.cap_by_orientation);
 }
 
 // The CFAR statistic and the loss kind are spelled as strings in YAML.

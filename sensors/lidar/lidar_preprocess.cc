@@ -19,6 +19,9 @@ using internal::VoxelHashIndex;
 
 namespace {
 
+// Upright structure: a normal within 30 deg of horizontal (|n_z| < sin 30 deg).
+constexpr float kMaxUprightNormalZ = 0.5f;
+
 // Neighbour-grid cells are `k` voxels wide (k = ceil(radius / voxel)), so voxels nest in
 // cells and one sort by cell serves both the downsampling and the neighbour search.
 int CellVoxels(const LidarPreprocessConfig& c) {
@@ -281,8 +284,24 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     auto better = [&](int32_t a, int32_t b) {
       return s.fits[a].score != s.fits[b].score ? s.fits[a].score > s.fits[b].score : s.kept[a] < s.kept[b];
     };
-    std::nth_element(s.selected.begin(), s.selected.begin() + config_.max_points, s.selected.end(), better);
-    s.selected.resize(config_.max_points);
+    const size_t cap = size_t(config_.max_points);
+    if (config_.cap_by_orientation) {
+      // Upright first, then the rest; each class's quota in proportion to its size.
+      const auto upright_end = std::stable_partition(s.selected.begin(), s.selected.end(), [&](int32_t j) {
+        return std::abs(s.fits[j].normal.z()) < kMaxUprightNormalZ;
+      });
+      const size_t upright = size_t(upright_end - s.selected.begin());
+      const size_t rest = s.selected.size() - upright;
+      const size_t keep_rest = std::min(
+          rest, size_t(std::llround(double(cap) * double(rest) / double(s.selected.size()))));
+      const size_t keep_upright = cap - keep_rest;  // <= upright: the quotas sum to cap < size
+      std::nth_element(s.selected.begin(), s.selected.begin() + keep_upright, upright_end, better);
+      std::nth_element(upright_end, upright_end + keep_rest, s.selected.end(), better);
+      std::move(upright_end, upright_end + keep_rest, s.selected.begin() + keep_upright);
+    } else {
+      std::nth_element(s.selected.begin(), s.selected.begin() + cap, s.selected.end(), better);
+    }
+    s.selected.resize(cap);
   }
   // Input order (deterministic, and time-ordered when the scan is): kept cropped indices
   // are distinct, so placing each slot at its index and reading them in order sorts them.

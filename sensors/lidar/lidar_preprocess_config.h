@@ -26,6 +26,13 @@ struct LidarPreprocessConfig {
   // 10,000 in a first stage); 10,000 best-scored points on a simulated street at 13 m/s were
   // nearly all road and facades parallel to it, leaving forward motion unobservable.
   int max_points = 20000;
+  // Over the cap, keep each orientation's share: upright structure (normal within 30 deg of
+  // horizontal) and the rest (ground, roofs) each capped in proportion to how many passed the
+  // filters, best scores first within each. Scores alone favour the ground, the most planar
+  // surface there is: on a simulated city street the capped submaps kept 2-17 % of the
+  // upright points a radar sees at its own height, and radar-to-lidar lost the map there.
+  // false: the best max_points by score whatever their orientation (the paper's rule).
+  bool cap_by_orientation = true;
 };
 
 }  // namespace whiteout::lidar

@@ -210,6 +210,40 @@ TEST_CASE("at most max_points are kept, the best by score") {
   for (const auto& p : best->points) CHECK(p.position.x() > 4.0f);  // all from the clean plane
 }
 
+TEST_CASE("over the cap each orientation keeps its share (cap_by_orientation)") {
+  std::mt19937 rng(8);
+  LidarScan scan;
+  // A clean ground patch (the best scores) and a noisier wall patch of about the same size.
+  AddPlanePatch(&scan, {5, 0, -1.5f}, Eigen::Vector3f(0, 0, 1), 1.5f, 0.03f, 0.001f, rng);
+  AddPlanePatch(&scan, {0, 5, 0}, Eigen::Vector3f(0, 1, 0), 1.5f, 0.03f, 0.02f, rng);
+  LidarPreprocessConfig c = KeepAll();
+  c.min_score = 0.5;
+  auto all = PreprocessLidar(scan, c);
+  REQUIRE(all.ok());
+  const auto upright = [](const cloud::PointCloud& cloud) {
+    size_t n = 0;
+    for (const auto& p : cloud.points) n += std::abs(p.normal.z()) < 0.5f;
+    return n;
+  };
+  const size_t all_upright = upright(*all);
+  REQUIRE(all_upright > 50);
+  REQUIRE(all->size() - all_upright > 50);
+  c.max_points = static_cast<int>(all->size() / 2);
+  auto shared = PreprocessLidar(scan, c);
+  REQUIRE(shared.ok());
+  REQUIRE(shared->size() == size_t(c.max_points));
+  const double share_all = double(all_upright) / double(all->size());
+  const double share_kept = double(upright(*shared)) / double(shared->size());
+  CHECK(share_kept == doctest::Approx(share_all).epsilon(0.02));
+  // Input order is kept.
+  for (size_t i = 1; i < shared->size(); ++i) CHECK(shared->points[i - 1].dt_s <= shared->points[i].dt_s);
+  // By score alone the clean ground wins nearly every place.
+  c.cap_by_orientation = false;
+  auto by_score = PreprocessLidar(scan, c);
+  REQUIRE(by_score.ok());
+  CHECK(double(upright(*by_score)) < 0.2 * double(upright(*shared)));
+}
+
 // Fraction of kept ground and wall points whose normal is within 10 deg of the truth.
 struct NormalQuality { int ground = 0, ground_good = 0, wall = 0, wall_good = 0; };
 NormalQuality Measure(const cloud::PointCloud& cloud) {
