@@ -29,7 +29,7 @@ struct LidarPreprocessConfig {
   // Over the cap, keep each orientation's share: upright structure (normal within 30 deg of
   // horizontal) and the rest (ground, roofs) each capped in proportion to how many passed the
   // filters, best scores first within each. Scores alone favour the ground, the most planar
-  // surface there is: on a simulated city street the capped submaps kept 2-17 % of the
+  // surface there is: on a simulated city street the capped submaps kept 2-34 % of the
   // upright points a radar sees at its own height, and radar-to-lidar lost the map there.
   // false: the best max_points by score whatever their orientation (the paper's rule).
   bool cap_by_orientation = true;
