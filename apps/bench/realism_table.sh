@@ -3,8 +3,9 @@
 # but one), simulate a window of the 2021-08-05 drive (teach, seed 1) and of the 2021-09-02
 # drive along it (repeat, `--follow`, seed 2), both clear and summer, run the paper's method
 # with its defaults on them (lidar and radar odometry on both drives, lidar and radar maps
-# taught on the first, lidar-to-lidar and radar-to-radar repeats of the second) and score
-# them with the Boreas metrics (odometry: lidar SE(3), radar SE(2) drift; localization RMSE).
+# taught on the first, lidar-to-lidar, radar-to-radar and radar-to-lidar repeats of the
+# second) and score them with the Boreas metrics (odometry: lidar SE(3), radar SE(2) drift;
+# localization RMSE).
 # Writes OUT/realism_table.md.
 #
 #   apps/bench/realism_table.sh OUT [START_M:LENGTH_M]   (default 1000:1000)
@@ -56,8 +57,8 @@ rmse_of() {
 
 TABLE="$OUT/realism_table.md"
 {
-  echo "| effects ($START+$LENGTH m) | lidar odometry %, deg/100 m (teach / repeat drive) | radar odometry | lidar-to-lidar lateral / longitudinal m | radar-to-radar |"
-  echo "|---|---|---|---|---|"
+  echo "| effects ($START+$LENGTH m) | lidar odometry %, deg/100 m (teach / repeat drive) | radar odometry | lidar-to-lidar lateral / longitudinal m | radar-to-radar | radar-to-lidar |"
+  echo "|---|---|---|---|---|---|"
 } >"$TABLE.partial"
 
 tname="$(basename "$TEACH")"; rname="$(basename "$REPEAT")"
@@ -93,19 +94,23 @@ for row in "${ROWS[@]}"; do
       log "teach $sensor $row"
       "$W" teach --sequence "$dir/sim/$tname" --sensor "$sensor" --out "$dir/maps/$sensor" >>"$LOG" 2>&1
     }
-    out="$dir/loc/$sensor-to-$sensor"
+  done
+  # The three pipelines: live sensor, map sensor.
+  for pipeline in lidar:lidar radar:radar radar:lidar; do
+    live="${pipeline%%:*}"; map="${pipeline##*:}"
+    out="$dir/loc/$live-to-$map"
     mkdir -p "$out"
     if [[ ! -f "$out.eval.txt" ]]; then
-      log "repeat $sensor-to-$sensor $row"
-      "$W" repeat --sequence "$dir/sim/$rname" --map "$dir/maps/$sensor" --sensor "$sensor" \
+      log "repeat $live-to-$map $row"
+      "$W" repeat --sequence "$dir/sim/$rname" --map "$dir/maps/$map" --sensor "$live" \
         --out "$out/$rname.txt" >"$out.repeat.txt" 2>>"$LOG" || true
-      "$W" eval localization --pred "$out" --gt "$dir/sim" --ref "$tname" --ref-sensor "$sensor" \
-        --test-sensor "$sensor" >"$out.eval.txt" 2>&1 || true
+      "$W" eval localization --pred "$out" --gt "$dir/sim" --ref "$tname" --ref-sensor "$map" \
+        --test-sensor "$live" >"$out.eval.txt" 2>&1 || true
     fi
     localized="$(head -1 "$out.repeat.txt" | sed -n 's/.*: \([0-9]* of [0-9]*\) frames localized.*/\1/p')"
     loc+=("$(rmse_of "$out.eval.txt") ($localized)")
   done
-  line="| $row | ${odo[0]} | ${odo[1]} | ${loc[0]} | ${loc[1]} |"
+  line="| $row | ${odo[0]} | ${odo[1]} | ${loc[0]} | ${loc[1]} | ${loc[2]} |"
   echo "$line" >>"$TABLE.partial"
   log "$line"
   if [[ "${WHITEOUT_KEEP_FRAMES:-0}" != 1 ]]; then
