@@ -16,6 +16,11 @@ struct CloudPoint {
   double dt_s = 0.0;       // time of this point minus the scan's stamp, seconds
 };
 
+// Upright structure (facades, poles, trunks): a unit normal within 30 deg of horizontal,
+// |n_z| < sin 30 deg. Ground matches anywhere; these fix the horizontal pose, and are what a
+// radar sees at its own height.
+constexpr float kMaxUprightNormalZ = 0.5f;
+
 struct PointCloud {
   int64_t stamp_us = 0;  // the scan's representative time (Boreas file timestamp)
   std::vector<CloudPoint> points;

@@ -12,7 +12,6 @@
 #include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-
 #include <cstddef>
 
 #include "core/cloud/voxel_hash_map.h"

@@ -321,9 +321,6 @@ SE3 OnVertexGroundPlane(const SE3& T_mr) {
   return SE3(geometry::SO3::RotZ(yaw), Eigen::Vector3d(t.x(), t.y(), 0.0));
 }
 
-// Upright structure: a normal within 30 deg of horizontal (|n_z| < sin 30 deg).
-constexpr float kMaxStructureNormalZ = 0.5f;
-
 // The fraction of the scan's upright-structure points (robot frame normals) that find a map
 // point within the gates at T_mr; NaN when the scan has no normals.
 double StructureMatchedFraction(const cloud::PointCloud& scan_r, const SE3& T_mr,
@@ -333,7 +330,7 @@ double StructureMatchedFraction(const cloud::PointCloud& scan_r, const SE3& T_mr
   const Eigen::Matrix3f C = T_mr.Rotation().Matrix().cast<float>();
   const Eigen::Vector3f t = T_mr.Translation().cast<float>();
   for (const cloud::CloudPoint& p : scan_r.points) {
-    if (p.normal.squaredNorm() < 0.5f || std::abs(p.normal.z()) >= kMaxStructureNormalZ) continue;
+    if (p.normal.squaredNorm() < 0.5f || std::abs(p.normal.z()) >= cloud::kMaxUprightNormalZ) continue;
     ++structure;
     const Eigen::Vector3f q = C * p.position + t;
     const auto nn = target.Nearest(q, static_cast<float>(gates.max_pairing_dist_m));

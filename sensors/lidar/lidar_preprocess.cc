@@ -19,9 +19,6 @@ using internal::VoxelHashIndex;
 
 namespace {
 
-// Upright structure: a normal within 30 deg of horizontal (|n_z| < sin 30 deg).
-constexpr float kMaxUprightNormalZ = 0.5f;
-
 // Neighbour-grid cells are `k` voxels wide (k = ceil(radius / voxel)), so voxels nest in
 // cells and one sort by cell serves both the downsampling and the neighbour search.
 int CellVoxels(const LidarPreprocessConfig& c) {
@@ -286,9 +283,11 @@ Result<cloud::PointCloud> LidarPreprocessor::Process(const boreas::LidarScan& sc
     };
     const size_t cap = size_t(config_.max_points);
     if (config_.cap_by_orientation) {
-      // Upright first, then the rest; each class's quota in proportion to its size.
-      const auto upright_end = std::stable_partition(s.selected.begin(), s.selected.end(), [&](int32_t j) {
-        return std::abs(s.fits[j].normal.z()) < kMaxUprightNormalZ;
+      // Upright first, then the rest; each class's quota in proportion to its size. (Order
+      // within a class does not matter: ties are broken by index, and input order is
+      // restored below.)
+      const auto upright_end = std::partition(s.selected.begin(), s.selected.end(), [&](int32_t j) {
+        return std::abs(s.fits[j].normal.z()) < cloud::kMaxUprightNormalZ;
       });
       const size_t upright = size_t(upright_end - s.selected.begin());
       const size_t rest = s.selected.size() - upright;
